@@ -30,7 +30,7 @@
 use crate::accurate::{control_weight_split, residual_accurate};
 use crate::balance::balanced;
 use crate::error::RiccatiError;
-use crate::inverse::invert_in_place;
+use crate::inverse::{invert_in_place, InverseWorkspace};
 use crate::lyapunov::{solve_lyapunov_with_schur, symmetrize, LyapunovWorkspace};
 use crate::schur::{spectral_abscissa_of, RealSchur, SchurWorkspace};
 use crate::structure::{stabilisability, DEFAULT_RANK_TOLERANCE};
@@ -400,8 +400,8 @@ fn sign_function_solution(
         rhs[(i, i)] -= 1.0;
     }
     let qr = lhs.qr();
-    let qt_rhs = qr.q().transpose() * rhs;
-    let mut x = qr.r().solve_upper_triangular(&qt_rhs).ok_or_else(|| {
+    qr.q_tr_mul(&mut rhs);
+    let mut x = qr.r().solve_upper_triangular(&rhs.rows(0, n)).ok_or_else(|| {
         RiccatiError::NoStabilisingSolution("the stable invariant subspace has no graph form [I; X]".into())
     })?;
     if !x.iter().all(|v| v.is_finite()) {
@@ -415,18 +415,18 @@ fn sign_function_solution(
 fn matrix_sign(mut z: DMatrix<f64>, max_iterations: usize) -> Result<(DMatrix<f64>, usize), RiccatiError> {
     let dim = z.nrows();
     let mut inverse = z.clone();
-    let mut pivots = Vec::with_capacity(dim);
+    let mut work = InverseWorkspace::default();
     let mut scaling = true;
     let mut previous_change = f64::INFINITY;
     for iteration in 1..=max_iterations {
         inverse.copy_from(&z);
-        let log_det = invert_in_place(&mut inverse, &mut pivots).ok_or_else(|| {
+        let log_det = invert_in_place(&mut inverse, &mut work).ok_or_else(|| {
             RiccatiError::NoStabilisingSolution("a sign-function iterate is singular (eigenvalue at 0)".into())
         })?;
         let c = if scaling && log_det.is_finite() { (log_det / dim as f64).exp() } else { 1.0 };
         // z ← (z/c + c z⁻¹)/2, and the relative change, in one pass.
         let (mut change, mut size) = (0.0, 0.0);
-        for (x, y) in z.iter_mut().zip(inverse.iter()) {
+        for (x, y) in z.as_mut_slice().iter_mut().zip(inverse.as_slice()) {
             let next = 0.5 * (*x / c + c * y);
             change += (next - *x) * (next - *x);
             size += next * next;

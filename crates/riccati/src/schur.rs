@@ -336,7 +336,7 @@ fn schur_in_place(
         qs
     });
     hessenberg::zero_below_subdiagonal(ts, n);
-    lahqr(ts, n, qs, wantt, &mut work.wr[..n], &mut work.wi[..n]).map_err(|(iterations, row)| {
+    lahqr_dispatch(ts, n, qs, wantt, &mut work.wr[..n], &mut work.wi[..n]).map_err(|(iterations, row)| {
         RiccatiError::NotConverged {
             method: "real Schur",
             iterations,
@@ -390,6 +390,38 @@ static SWEEPS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::
 /// Exceptional shift every `KEXSH` iterations without deflation (LAPACK).
 const KEXSH: usize = 10;
 
+/// [`lahqr`], compiled for AVX2 when the CPU has it: the same IEEE operations
+/// in the same order (no fused multiply-add), so bit for bit the same result
+/// on every x86-64 machine.
+fn lahqr_dispatch(
+    h: &mut [f64],
+    n: usize,
+    z: Option<&mut [f64]>,
+    wantt: bool,
+    wr: &mut [f64],
+    wi: &mut [f64],
+) -> Result<(), (usize, usize)> {
+    #[cfg(target_arch = "x86_64")]
+    if std::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU supports AVX2 (checked just above).
+        return unsafe { lahqr_avx2(h, n, z, wantt, wr, wi) };
+    }
+    lahqr(h, n, z, wantt, wr, wi)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn lahqr_avx2(
+    h: &mut [f64],
+    n: usize,
+    z: Option<&mut [f64]>,
+    wantt: bool,
+    wr: &mut [f64],
+    wi: &mut [f64],
+) -> Result<(), (usize, usize)> {
+    lahqr(h, n, z, wantt, wr, wi)
+}
+
 /// Francis double-shift QR iteration on the upper Hessenberg column-major
 /// `n × n` `h` (LAPACK `dlahqr` of LAPACK 3.x: Ahues–Tisseur deflation test,
 /// exceptional shifts, 2×2 blocks standardised by [`lanv2`]).
@@ -398,6 +430,7 @@ const KEXSH: usize = 10;
 /// (the active window is updated). The transformations are accumulated into
 /// `z` (`z ← z U`) if given (requires `wantt`). Eigenvalues go to `wr`, `wi`.
 /// On failure returns `(iterations, row)`.
+#[inline(always)]
 fn lahqr(
     h: &mut [f64],
     n: usize,
@@ -668,17 +701,29 @@ fn bulge_step(h: &mut [f64], z: Option<&mut [f64]>, w: &Window, m: usize, k: usi
 
 /// Columns `k, k+1, k+2`, rows `lo..hi` of the column-major `m`:
 /// `m ← m (I − τ v vᵀ)` with `v = [1, v2, v3]`, `t = τ·[1, v2, v3]`.
-#[inline]
+#[inline(always)]
 fn rotate3(m: &mut [f64], n: usize, k: usize, lo: usize, hi: usize, [v2, v3]: [f64; 2], [t1, t2, t3]: [f64; 3]) {
     let (_, rest) = m.split_at_mut(k * n);
     let (c0, rest) = rest.split_at_mut(n);
     let (c1, rest) = rest.split_at_mut(n);
     let c2 = &mut rest[..n];
-    for ((x, y), w) in c0[lo..hi].iter_mut().zip(&mut c1[lo..hi]).zip(&mut c2[lo..hi]) {
+    let (c0, c1, c2) = (&mut c0[lo..hi], &mut c1[lo..hi], &mut c2[lo..hi]);
+    let update = |x: &mut f64, y: &mut f64, w: &mut f64| {
         let sum = *x + v2 * *y + v3 * *w;
         *x -= sum * t1;
         *y -= sum * t2;
         *w -= sum * t3;
+    };
+    // Four rows at a time (one AVX2 register per column), then the rest.
+    let (mut x4, mut y4, mut w4) = (c0.chunks_exact_mut(4), c1.chunks_exact_mut(4), c2.chunks_exact_mut(4));
+    for ((x, y), w) in (&mut x4).zip(&mut y4).zip(&mut w4) {
+        for l in 0..4 {
+            update(&mut x[l], &mut y[l], &mut w[l]);
+        }
+    }
+    let rest = x4.into_remainder().iter_mut().zip(y4.into_remainder()).zip(w4.into_remainder());
+    for ((x, y), w) in rest {
+        update(x, y, w);
     }
 }
 
