@@ -1,8 +1,13 @@
 //! Cost of the dense solvers on the problem sizes of the SDRE loop.
 //!
 //! - `care_cold`: [`riccati::care::solve_care`] (sign function + Newton refinement),
-//! - `care_warm`: [`riccati::newton::solve_care_warm`] on problem k+1 (A perturbed by
-//!   ~1e-3 relative) started from the X of problem k,
+//! - `care_warm`: the SDRE-loop update, one [`riccati::newton::WarmCare`] kept across
+//!   calls and alternating between problem k+1 (A perturbed by ~1e-3 relative) and
+//!   problem k, each started from the other's solution: the steady state of a slowly
+//!   varying sequence (the reference Schur form is reused, refreshed when the policy
+//!   of `riccati::newton` asks),
+//! - `care_warm_oneshot`: [`riccati::newton::solve_care_warm`] on problem k+1 started
+//!   from the X of problem k with no state (one Schur form per call),
 //! - `lyapunov`: [`riccati::lyapunov::solve_lyapunov`] on a stable A,
 //!
 //! at (n, m) = (12, 6) and (21, 6).
@@ -23,7 +28,7 @@ use criterion::{black_box, BenchmarkId, Criterion};
 use nalgebra::DMatrix;
 use riccati::care::{control_weight, normalised_residual, solve_care};
 use riccati::lyapunov::solve_lyapunov;
-use riccati::newton::{solve_care_warm, NewtonOptions};
+use riccati::newton::{solve_care_warm, NewtonOptions, WarmCare};
 use std::time::Duration;
 
 /// (n, m) of the benchmarked problems.
@@ -189,6 +194,24 @@ fn report(problems: &[Problem]) {
             (&warm.x - &reference.x).norm() / reference.x.norm(),
             (&reference.x - &cold.x).norm() / cold.x.norm()
         );
+        // The steady state timed by `care_warm`: 20 alternating updates with one state.
+        let g_k = control_weight(&p.a, &p.b, &p.r).expect("R is SPD");
+        let mut state = WarmCare::new(p.n);
+        let (mut worst, mut exact, mut iterations) = (0.0f64, 0, 0);
+        let mut x = cold.x.clone();
+        for k in 0..20 {
+            let (a, g, truth) = if k % 2 == 0 { (&p.a_next, &g, &reference.x) } else { (&p.a, &g_k, &cold.x) };
+            let s = state.solve(a, g, &p.q, &x, &NewtonOptions::default()).expect("warm CARE solves");
+            worst = worst.max((&s.x - truth).norm() / truth.norm());
+            exact += usize::from(s.diagnostics.abscissa_drift == 0.0);
+            iterations += s.diagnostics.iterations;
+            x = s.x;
+        }
+        println!(
+            "    warm sequence (20 updates, one WarmCare): max ‖X − X_cold‖/‖X_cold‖ = {worst:.1e}, \
+             mean iterations {:.1}, new Schur forms at the result {exact}",
+            iterations as f64 / 20.0
+        );
         let x = solve_lyapunov(&p.a_lyap, &p.q).expect("Lyapunov solves");
         let zero = DMatrix::zeros(p.n, p.n);
         println!("    lyap:  residual {:.2e}", normalised_residual(&p.a_lyap, &zero, &p.q, &x));
@@ -207,6 +230,27 @@ fn care_cold(c: &mut Criterion, problems: &[Problem]) {
 
 fn care_warm(c: &mut Criterion, problems: &[Problem]) {
     let mut group = c.benchmark_group("care_warm");
+    let options = NewtonOptions::default();
+    for p in problems {
+        let x_k = solve_care(&p.a, &p.b, &p.q, &p.r).expect("cold CARE solves").x;
+        let x_next = solve_care(&p.a_next, &p.b, &p.q, &p.r).expect("cold CARE solves").x;
+        let g_k = control_weight(&p.a, &p.b, &p.r).expect("R is SPD");
+        let g_next = control_weight(&p.a_next, &p.b, &p.r).expect("R is SPD");
+        let mut state = WarmCare::new(p.n);
+        let mut toggle = false;
+        group.bench_with_input(BenchmarkId::from_parameter(format!("n{}_m{}", p.n, p.m)), p, |bench, p| {
+            bench.iter(|| {
+                toggle = !toggle;
+                let (a, g, x0) = if toggle { (&p.a_next, &g_next, &x_k) } else { (&p.a, &g_k, &x_next) };
+                state.solve(black_box(a), black_box(g), black_box(&p.q), black_box(x0), &options).unwrap()
+            })
+        });
+    }
+    group.finish();
+}
+
+fn care_warm_oneshot(c: &mut Criterion, problems: &[Problem]) {
+    let mut group = c.benchmark_group("care_warm_oneshot");
     let options = NewtonOptions::default();
     for p in problems {
         let x0 = solve_care(&p.a, &p.b, &p.q, &p.r).expect("cold CARE solves").x;
@@ -240,6 +284,7 @@ fn main() {
         .configure_from_args();
     care_cold(&mut criterion, &problems);
     care_warm(&mut criterion, &problems);
+    care_warm_oneshot(&mut criterion, &problems);
     lyapunov(&mut criterion, &problems);
     criterion.final_summary();
 }

@@ -57,8 +57,14 @@ pub enum Method {
 pub struct Diagnostics {
     /// CAREX normalised residual `‖Res‖_F / (‖Q‖_F + 2‖A‖_F‖X‖_F + ‖G‖_F‖X‖_F²)`.
     pub residual: f64,
-    /// Largest real part of the eigenvalues of A − GX (< 0: stabilising).
+    /// Largest real part of the eigenvalues of A − GX (< 0: stabilising). For
+    /// a warm update ([`crate::newton::WarmCare`]) that of the reference closed
+    /// loop `A_ref`, `abscissa_drift` away; the returned closed loop is then
+    /// certified stable by a Lyapunov argument.
     pub closed_loop_abscissa: f64,
+    /// ‖(A − GX) − A_ref‖_F for the closed loop `A_ref` whose eigenvalues gave
+    /// `closed_loop_abscissa`: 0 when they are those of A − GX itself.
+    pub abscissa_drift: f64,
     /// Sign-function or Newton–Kleinman iterations.
     pub iterations: usize,
     /// Newton refinement steps after the sign function.
@@ -159,6 +165,7 @@ fn solve(
             diagnostics: Diagnostics {
                 residual: 0.0,
                 closed_loop_abscissa: f64::NEG_INFINITY,
+                abscissa_drift: 0.0,
                 iterations: 0,
                 refinement_steps: 0,
                 method: Method::SignFunction,
@@ -556,6 +563,7 @@ fn diagnose(
     Ok(Diagnostics {
         residual: normalised_residual(a, g, q, x),
         closed_loop_abscissa: abscissa,
+        abscissa_drift: 0.0,
         iterations,
         refinement_steps,
         method,

@@ -16,6 +16,7 @@
 mod accurate;
 mod balance;
 pub mod care;
+mod dense;
 pub mod error;
 mod hessenberg;
 mod inverse;

@@ -264,7 +264,7 @@ struct Block {
 /// upper quasi-triangular with the given blocks. On the symmetric path only the
 /// blocks `k ≥ l` are solved, reading the lower triangle of `C`, and mirrored.
 /// Fails if an elimination pivot is zero.
-fn solve_quasi_triangular(
+pub(crate) fn solve_quasi_triangular(
     t: &DMatrix<f64>,
     blocks: &[(usize, usize)],
     y: &mut DMatrix<f64>,
@@ -278,6 +278,27 @@ fn solve_quasi_triangular(
         let first = if symmetric { li } else { 0 };
         for &(start, size) in &blocks[first..] {
             let k = Block { start, size };
+            if k.size == 1 && l.size == 1 {
+                // Scalar block: (t_kk + t_ll) y_kl = r_kl.
+                let (row, col) = (k.start, l.start);
+                // block_rhs for 1×1 blocks, without the 4-vector.
+                let s1 = dot(&ts[row * n..row * n + row], &ys[col * n..col * n + row]);
+                let s2 = if symmetric {
+                    dot(&ys[row * n..row * n + col], &ts[col * n..col * n + col])
+                } else {
+                    ts[col * n..col * n + col].iter().enumerate().map(|(j, tj)| ys[row + j * n] * tj).sum()
+                };
+                let r = ys[row + col * n] - s1 - s2;
+                let d = ts[row + row * n] + ts[col + col * n];
+                if d == 0.0 || !d.is_finite() {
+                    return Err(());
+                }
+                ys[row + col * n] = r / d;
+                if symmetric {
+                    ys[col + row * n] = r / d;
+                }
+                continue;
+            }
             let mut x = block_rhs(ts, ys, n, k, l, symmetric);
             let mut m = block_matrix(ts, n, k, l);
             if !gauss_solve(&mut m, &mut x, k.size * l.size) {

@@ -1,48 +1,78 @@
 //! Warm-started Newton–Kleinman for sequences of slowly varying CAREs.
 //!
-//! Kleinman (1968), *IEEE TAC* 13: from a stabilising X_k, the next iterate
+//! Kleinman (1968), *IEEE TAC* 13: from a stabilising X_k, the Newton step N_k
 //! solves the Lyapunov equation
 //!
 //! ```text
-//! (A − GX_k)ᵀ X_{k+1} + X_{k+1} (A − GX_k) + Q + X_k G X_k = 0,
+//! (A − GX_k)ᵀ N_k + N_k (A − GX_k) = −R(X_k),   R(X) = AᵀX + XA − XGX + Q,
 //! ```
 //!
-//! and the iteration converges quadratically to the stabilising solution.
+//! and X_{k+1} = X_k + N_k converges quadratically to the stabilising solution.
 //! With an exact line search (Benner & Byers 1998, *IEEE TAC* 43) the step
-//! `X_k + t N_k`, `N_k = X_{k+1} − X_k`, takes the t ∈ (0, 2] minimising
-//! `‖R(X_k + tN_k)‖_F = ‖(1 − t) R(X_k) − t² N_k G N_k‖_F`, which keeps the
-//! residual decreasing from a poor start.
+//! `X_k + t N_k` takes the t ∈ (0, 2] minimising
+//! `‖R(X_k + tN_k)‖_F = ‖(1 − t) R(X_k) − t² N_k G N_k‖_F`.
 //!
-//! In the SDRE loop the previous update's X is an excellent start: one to
-//! three Lyapunov solves replace a full direct solve. Every result is
-//! verified (closed-loop stability, residual); if the start is not
-//! stabilising or the iteration stalls, the direct method
+//! **Frozen Schur form (chord steps).** Each Lyapunov solve needs the real
+//! Schur form `U T Uᵀ` of the closed loop, the dominant cost (Bartels–Stewart).
+//! In the SDRE loop consecutive problems differ little, so [`WarmCare`] keeps
+//! the Schur form of a recent closed loop (the *reference*) and solves
+//! `TᵀN + NT = −UᵀR(X_k)U` with it: Newton's method with a frozen Jacobian
+//! (Kelley, *Iterative Methods for Linear and Nonlinear Equations*, SIAM 1995,
+//! §5.4), linearly convergent with rate ≈ ‖A − GX − U T Uᵀ‖ / sep(T, −Tᵀ),
+//! ~1e-3 for the SDRE sequences. The whole iteration runs in the reference's
+//! coordinates (Ã = UᵀAU, …: the Riccati equation is invariant under
+//! orthogonal similarity), so each step costs three n×n products and one
+//! quasi-triangular solve. The reference is recomputed (a true Newton step)
+//! when there is none, when the measured rate exceeds [`MAX_CHORD_RATE`], or
+//! when the closed loop has drifted too far for its abscissa to describe the
+//! current one (below).
+//!
+//! **Verification.** Every result has its normalised residual, and its
+//! closed loop `A_c = A − GX` is certified stable by Lyapunov's theorem:
+//! `A_cᵀX + XA_c = −W` with `W = Q + XGX − R(X)`, so X ≻ 0 and W ≻ 0 (two
+//! Cholesky factorisations, with margins for the rounding in forming W)
+//! imply that A_c is Hurwitz. The reported `closed_loop_abscissa` is the exact
+//! abscissa of the reference closed loop and `abscissa_drift` =
+//! ‖A_c − U T Uᵀ‖_F how far the returned closed loop is from it (for a normal
+//! A_c the abscissa moves by at most that much; Bauer–Fike in general). The
+//! reference is recomputed at the returned X — making the abscissa exact and
+//! the drift zero — when the certificate cannot be established (e.g. Q only
+//! semidefinite) or the drift exceeds `max_relative_drift` × |abscissa| ([`NewtonOptions`]).
+//! If the start is not stabilising or the iteration fails, the direct method
 //! ([`crate::care::solve_care_g`]) takes over and the diagnostics say so.
 
 use crate::care::{check_square_inputs, residual_scale, solve_care_g, CareSolution, Diagnostics, Method};
+use crate::dense::{mul_into, positive_definite};
 use crate::error::RiccatiError;
-use crate::lyapunov::{solve_lyapunov_with_schur, symmetrize, LyapunovWorkspace};
+use crate::lyapunov::{solve_quasi_triangular, symmetrize};
 use crate::schur::{RealSchur, SchurWorkspace};
 use nalgebra::DMatrix;
+
+/// A chord step contracting by less than this (‖N_k‖ / ‖N_{k−1}‖ above it)
+/// triggers a new reference Schur form.
+pub const MAX_CHORD_RATE: f64 = 0.05;
 
 /// Settings of the Newton–Kleinman iteration.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct NewtonOptions {
-    /// Iteration cap before falling back to the direct method.
+    /// Step cap before falling back to the direct method.
     pub max_iterations: usize,
     /// Stop when the normalised residual is below this.
     pub residual_tolerance: f64,
-    /// Stop after a step ‖X_{k+1} − X_k‖_F ≤ this × ‖X_{k+1}‖_F: convergence
-    /// is quadratic, so the error left is of order (this)² times a modest
-    /// problem constant.
+    /// Stop after a step ‖X_{k+1} − X_k‖_F ≤ this × ‖X_{k+1}‖_F (the rounding
+    /// level: nothing is left to gain).
     pub step_tolerance: f64,
-    /// Stop when the error predicted from the quadratic rate is below this
-    /// (relative): with steps s_{k−1}, s_k (relative to ‖X‖), the rate
-    /// constant is estimated as c = s_k / s_{k−1}² and the error left after
-    /// step k as c·s_k².
+    /// Stop when the error left, predicted from the measured contraction
+    /// (steps s_{k−1}, s_k relative to ‖X‖, rate ρ = s_k / s_{k−1}, error
+    /// ≈ ρ s_k / (1 − ρ)), is below this (relative).
     pub predicted_error: f64,
-    /// Use the exact line search.
+    /// Use the exact line search on true Newton steps.
     pub line_search: bool,
+    /// A returned closed loop farther than this × |abscissa of the reference|
+    /// from the reference (Frobenius norm) gets a new reference at the result,
+    /// so that the reported abscissa is exact (drift 0). Smaller: a tighter
+    /// abscissa, more Schur forms; 0: an exact abscissa every update.
+    pub max_relative_drift: f64,
 }
 
 impl Default for NewtonOptions {
@@ -50,16 +80,18 @@ impl Default for NewtonOptions {
         Self {
             max_iterations: 30,
             residual_tolerance: 1e-15,
-            step_tolerance: 1e-8,
+            step_tolerance: 4.0 * f64::EPSILON,
             predicted_error: 1e-12,
             line_search: true,
+            max_relative_drift: 0.25,
         }
     }
 }
 
 /// Solve `AᵀX + XA − XGX + Q = 0` starting from `x0` (ideally stabilising:
 /// A − G x0 stable), falling back to the direct method when Newton–Kleinman
-/// cannot be used or does not converge.
+/// cannot be used or does not converge. A one-off solve: a sequence should
+/// keep one [`WarmCare`], which reuses its Schur form from call to call.
 pub fn solve_care_warm(
     a: &DMatrix<f64>,
     g: &DMatrix<f64>,
@@ -70,46 +102,72 @@ pub fn solve_care_warm(
     WarmCare::new(a.nrows()).solve(a, g, q, x0, options)
 }
 
-/// Reusable buffers for a sequence of warm-started solves of one size: the
-/// Newton–Kleinman iterations themselves allocate nothing (the input checks
-/// and a fallback to the direct method do).
+/// State for a sequence of warm-started solves of one size: the reference
+/// Schur form carried from call to call, and buffers, so that an update that
+/// needs no new Schur form allocates nothing but its result (the input checks
+/// and a fallback to the direct method do allocate).
 #[derive(Debug, Clone)]
 pub struct WarmCare {
-    schur: RealSchur,
+    /// Schur form `U T Uᵀ` of the reference closed loop, if any.
+    reference: RealSchur,
+    has_reference: bool,
+    /// Uᵀ.
+    reference_ut: DMatrix<f64>,
+    /// Abscissa of T.
+    reference_abscissa: f64,
+    /// Diagonal blocks of T.
+    blocks: Vec<(usize, usize)>,
     schur_work: SchurWorkspace,
-    lyapunov_work: LyapunovWorkspace,
-    x: DMatrix<f64>,
+    /// The problem and the iterate in the reference's coordinates: Ã = UᵀAU, …
+    at: DMatrix<f64>,
+    gt: DMatrix<f64>,
+    qt: DMatrix<f64>,
+    xt: DMatrix<f64>,
+    /// G̃X̃, R(X̃), the step, scratch.
     gx: DMatrix<f64>,
-    closed: DMatrix<f64>,
-    rhs: DMatrix<f64>,
-    next: DMatrix<f64>,
-    step: DMatrix<f64>,
     res: DMatrix<f64>,
-    ng: DMatrix<f64>,
-    v: DMatrix<f64>,
+    step: DMatrix<f64>,
+    tmp: DMatrix<f64>,
+    tmp2: DMatrix<f64>,
+}
+
+/// What a successful iteration reports.
+struct Outcome {
+    iterations: usize,
+    residual: f64,
+    abscissa: f64,
+    drift: f64,
 }
 
 impl WarmCare {
-    /// Buffers for n×n problems.
+    /// State for n×n problems, with no reference yet.
     pub fn new(n: usize) -> Self {
         let z = || DMatrix::zeros(n, n);
         Self {
-            schur: RealSchur { q: z(), t: z() },
+            reference: RealSchur { q: z(), t: z() },
+            has_reference: false,
+            reference_ut: z(),
+            reference_abscissa: f64::NAN,
+            blocks: Vec::with_capacity(n),
             schur_work: SchurWorkspace::new(n),
-            lyapunov_work: LyapunovWorkspace::new(n),
-            x: z(),
+            at: z(),
+            gt: z(),
+            qt: z(),
+            xt: z(),
             gx: z(),
-            closed: z(),
-            rhs: z(),
-            next: z(),
-            step: z(),
             res: z(),
-            ng: z(),
-            v: z(),
+            step: z(),
+            tmp: z(),
+            tmp2: z(),
         }
     }
 
-    /// [`solve_care_warm`] with these buffers (resized if n changed).
+    /// Forget the reference Schur form (the next solve computes a new one).
+    pub fn reset(&mut self) {
+        self.has_reference = false;
+    }
+
+    /// [`solve_care_warm`] with this state (reset if n changed).
     pub fn solve(
         &mut self,
         a: &DMatrix<f64>,
@@ -122,29 +180,40 @@ impl WarmCare {
         if x0.nrows() != a.nrows() || x0.ncols() != a.nrows() || !x0.iter().all(|v| v.is_finite()) {
             return Err(RiccatiError::DimensionMismatch("the warm start X0 must be a finite n×n matrix".into()));
         }
-        if self.x.nrows() != a.nrows() {
+        if self.at.nrows() != a.nrows() {
             *self = Self::new(a.nrows());
         }
+        if a.nrows() == 0 {
+            return fallback(a, g, q);
+        }
         match self.iterate(a, g, q, x0, options) {
-            Some((iterations, residual, closed_loop_abscissa)) => Ok(CareSolution {
-                x: self.x.clone(),
-                diagnostics: Diagnostics {
-                    residual,
-                    closed_loop_abscissa,
-                    iterations,
-                    refinement_steps: 0,
-                    method: Method::NewtonKleinman,
-                },
-            }),
-            None => fallback(a, g, q),
+            Some(outcome) => {
+                // X = U X̃ Uᵀ.
+                mul_into(&mut self.tmp, 1.0, &self.reference.q, &self.xt, 0.0);
+                let mut x = DMatrix::zeros(a.nrows(), a.nrows());
+                mul_into(&mut x, 1.0, &self.tmp, &self.reference_ut, 0.0);
+                symmetrize(&mut x);
+                Ok(CareSolution {
+                    x,
+                    diagnostics: Diagnostics {
+                        residual: outcome.residual,
+                        closed_loop_abscissa: outcome.abscissa,
+                        abscissa_drift: outcome.drift,
+                        iterations: outcome.iterations,
+                        refinement_steps: 0,
+                        method: Method::NewtonKleinman,
+                    },
+                })
+            }
+            None => {
+                self.has_reference = false;
+                fallback(a, g, q)
+            }
         }
     }
 
     /// The iteration; `None` when it cannot continue (start not stabilising,
-    /// singular Lyapunov equation, no convergence). On success returns the
-    /// iterations, the normalised residual of X, and the abscissa of
-    /// A − G X_k for the last iterate X_k before the final step (X differs
-    /// from X_k by less than the step tolerance: the same to that order).
+    /// singular Lyapunov equation, no convergence).
     fn iterate(
         &mut self,
         a: &DMatrix<f64>,
@@ -152,67 +221,162 @@ impl WarmCare {
         q: &DMatrix<f64>,
         x0: &DMatrix<f64>,
         options: &NewtonOptions,
-    ) -> Option<(usize, f64, f64)> {
-        self.x.copy_from(x0);
-        symmetrize(&mut self.x);
+    ) -> Option<Outcome> {
         let (a_norm, g_norm, q_norm) = (a.norm(), g.norm(), q.norm());
+        // X̃ in the reference's coordinates (a new reference at x0 if none).
+        self.tmp2.copy_from(x0);
+        symmetrize(&mut self.tmp2);
+        let mut fresh = !self.has_reference;
+        if fresh {
+            self.new_reference(a, g)?;
+        }
+        self.transform_problem(a, g, q);
         let mut last_step = f64::INFINITY;
         let mut step_before = f64::INFINITY;
-        let mut closed_loop_abscissa = f64::NAN;
         for iteration in 0..=options.max_iterations {
-            // GX, the residual R(X) = XA + AᵀX − XGX + Q, and its normalised size.
-            self.gx.gemm(1.0, g, &self.x, 0.0);
-            self.res.copy_from(q);
-            self.res.gemm(1.0, &self.x, a, 1.0);
-            self.res.gemm_tr(1.0, a, &self.x, 1.0);
-            self.res.gemm(-1.0, &self.x, &self.gx, 1.0);
-            let x_norm = self.x.norm();
+            // G̃X̃ and R(X̃) = Q̃ + X̃Ã + ÃᵀX̃ − X̃G̃X̃.
+            mul_into(&mut self.gx, 1.0, &self.gt, &self.xt, 0.0);
+            mul_into(&mut self.tmp, 1.0, &self.xt, &self.at, 0.0);
+            self.res.copy_from(&self.qt);
+            self.res += &self.tmp;
+            add_transpose(&mut self.res, &self.tmp);
+            mul_into(&mut self.res, -1.0, &self.xt, &self.gx, 1.0);
+            symmetrize(&mut self.res);
+            let x_norm = self.xt.norm();
             let residual = self.res.norm() / residual_scale(a_norm, g_norm, q_norm, x_norm).max(f64::MIN_POSITIVE);
             if !residual.is_finite() {
                 return None;
             }
             let (s_k, s_before) = (last_step / x_norm, step_before / x_norm);
-            let predicted = if s_before.is_finite() { s_k / (s_before * s_before) * s_k * s_k } else { f64::INFINITY };
+            let rate = if s_before.is_finite() { s_k / s_before } else { f64::INFINITY };
+            let predicted = if rate < 1.0 { rate * s_k / (1.0 - rate) } else { f64::INFINITY };
             if iteration > 0
                 && (s_k <= options.step_tolerance
                     || residual <= options.residual_tolerance
-                    || (predicted <= options.predicted_error && s_k < s_before))
+                    || predicted <= options.predicted_error)
             {
-                return Some((iteration, residual, closed_loop_abscissa));
+                return self.verify(a, g, q, options, iteration, residual);
             }
             if iteration == options.max_iterations {
                 return None;
             }
-            // Closed loop and its Schur form.
-            self.closed.copy_from(a);
-            self.closed -= &self.gx;
-            RealSchur::compute_into(&self.closed, &mut self.schur, &mut self.schur_work).ok()?;
-            closed_loop_abscissa = self.schur.spectral_abscissa();
-            if closed_loop_abscissa >= 0.0 {
-                return None;
+            // A chord step that contracts too slowly: new reference at X̃ (the
+            // next step is a true Newton step).
+            if !fresh && iteration >= 2 && rate > MAX_CHORD_RATE {
+                self.back_to_original();
+                self.new_reference(a, g)?;
+                self.transform_problem(a, g, q);
+                fresh = true;
+                continue;
             }
-            // Kleinman: (A − GX)ᵀ X⁺ + X⁺ (A − GX) + Q + XGX = 0.
-            self.rhs.copy_from(q);
-            self.rhs.gemm_tr(1.0, &self.gx, &self.x, 1.0);
-            solve_lyapunov_with_schur(&self.schur, &self.rhs, &mut self.next, &mut self.lyapunov_work).ok()?;
-            symmetrize(&mut self.next);
-            self.step.copy_from(&self.next);
-            self.step -= &self.x;
-            let t = if options.line_search {
-                self.ng.gemm(1.0, &self.step, g, 0.0);
-                self.v.gemm(1.0, &self.ng, &self.step, 0.0);
-                line_search_step(&self.res, &self.v)
+            // TᵀN + NT = −R̃.
+            self.step.copy_from(&self.res);
+            self.step.neg_mut();
+            solve_quasi_triangular(&self.reference.t, &self.blocks, &mut self.step, true).ok()?;
+            let t = if fresh && options.line_search {
+                mul_into(&mut self.tmp, 1.0, &self.step, &self.gt, 0.0);
+                mul_into(&mut self.tmp2, 1.0, &self.tmp, &self.step, 0.0);
+                line_search_step(&self.res, &self.tmp2)
             } else {
                 1.0
             };
-            for (x, d) in self.x.iter_mut().zip(self.step.iter()) {
+            for (x, d) in self.xt.as_mut_slice().iter_mut().zip(self.step.as_slice()) {
                 *x += t * d;
             }
-            symmetrize(&mut self.x);
+            symmetrize(&mut self.xt);
+            fresh = false;
             step_before = last_step;
             last_step = t * self.step.norm();
         }
         None
+    }
+
+    /// Certify the result (see the module documentation); a new reference at
+    /// the result when the certificate fails or the drift is too large.
+    fn verify(
+        &mut self,
+        a: &DMatrix<f64>,
+        g: &DMatrix<f64>,
+        q: &DMatrix<f64>,
+        options: &NewtonOptions,
+        iterations: usize,
+        residual: f64,
+    ) -> Option<Outcome> {
+        // Closed loop M = Ã − G̃X̃ (gx is current), its drift from T, and
+        // W = −(MᵀX̃ + X̃M).
+        self.tmp.copy_from(&self.at);
+        self.tmp -= &self.gx;
+        let n = a.nrows();
+        let mut drift_sq = 0.0;
+        for (m, t) in self.tmp.as_slice().iter().zip(self.reference.t.as_slice()) {
+            drift_sq += (m - t) * (m - t);
+        }
+        let drift = drift_sq.sqrt();
+        let m_norm = self.tmp.norm();
+        mul_into(&mut self.tmp2, -1.0, &self.xt, &self.tmp, 0.0);
+        self.step.copy_from(&self.tmp2);
+        add_transpose(&mut self.step, &self.tmp2);
+        let x_norm = self.xt.norm();
+        let rounding = 4.0 * (n as f64) * f64::EPSILON;
+        let certified = drift <= options.max_relative_drift * self.reference_abscissa.abs()
+            && positive_definite(&mut self.tmp2, &self.xt, rounding * x_norm)
+            && positive_definite(&mut self.res, &self.step, 2.0 * rounding * m_norm * x_norm);
+        if certified {
+            return Some(Outcome { iterations, residual, abscissa: self.reference_abscissa, drift });
+        }
+        // Exact abscissa: new reference at the result (X̃ re-expressed in it).
+        self.back_to_original();
+        self.new_reference(a, g)?;
+        self.transform_problem(a, g, q);
+        Some(Outcome { iterations, residual, abscissa: self.reference_abscissa, drift: 0.0 })
+    }
+
+    /// `tmp2 ← X = U X̃ Uᵀ` (the current iterate in original coordinates).
+    fn back_to_original(&mut self) {
+        mul_into(&mut self.tmp, 1.0, &self.reference.q, &self.xt, 0.0);
+        mul_into(&mut self.tmp2, 1.0, &self.tmp, &self.reference_ut, 0.0);
+        symmetrize(&mut self.tmp2);
+    }
+
+    /// Reference Schur form of `A − G X`, X in `tmp2` (original coordinates);
+    /// `None` if it cannot be computed or is not stable.
+    fn new_reference(&mut self, a: &DMatrix<f64>, g: &DMatrix<f64>) -> Option<()> {
+        self.tmp.copy_from(a);
+        mul_into(&mut self.tmp, -1.0, g, &self.tmp2, 1.0);
+        RealSchur::compute_into(&self.tmp, &mut self.reference, &mut self.schur_work).ok()?;
+        self.reference.q.transpose_to(&mut self.reference_ut);
+        self.reference_abscissa = self.reference.spectral_abscissa();
+        self.reference.blocks_into(&mut self.blocks);
+        self.has_reference = self.reference_abscissa < 0.0;
+        self.has_reference.then_some(())
+    }
+
+    /// Ã = UᵀAU, G̃ = UᵀGU, Q̃ = UᵀQU, X̃ = UᵀXU with X in `tmp2`.
+    fn transform_problem(&mut self, a: &DMatrix<f64>, g: &DMatrix<f64>, q: &DMatrix<f64>) {
+        let u = &self.reference.q;
+        for (m, out, symmetric) in [
+            (a, &mut self.at, false),
+            (g, &mut self.gt, true),
+            (q, &mut self.qt, true),
+            (&self.tmp2, &mut self.xt, true),
+        ] {
+            mul_into(&mut self.tmp, 1.0, m, u, 0.0);
+            mul_into(out, 1.0, &self.reference_ut, &self.tmp, 0.0);
+            if symmetric {
+                symmetrize(out);
+            }
+        }
+    }
+}
+
+/// `m ← m + tᵀ`.
+fn add_transpose(m: &mut DMatrix<f64>, t: &DMatrix<f64>) {
+    let n = m.nrows();
+    let (ms, ts) = (m.as_mut_slice(), t.as_slice());
+    for j in 0..n {
+        for i in 0..n {
+            ms[i + j * n] += ts[j + i * n];
+        }
     }
 }
 

@@ -1082,6 +1082,32 @@ mod tests {
         s * d * si
     }
 
+    /// The AVX2 build of the QR iteration gives the portable result bit for bit.
+    #[test]
+    #[cfg(target_arch = "x86_64")]
+    fn avx2_build_is_bitwise_identical() {
+        if !std::is_x86_feature_detected!("avx2") {
+            return;
+        }
+        let mut rng = Rng::new(12);
+        for n in [2, 5, 12, 21, 33] {
+            let mut h = rng.matrix(n, n);
+            let mut work = SchurWorkspace::new(n);
+            work.reserve(n);
+            hessenberg::reduce(h.as_mut_slice(), n, &mut work.tau, &mut work.w);
+            hessenberg::zero_below_subdiagonal(h.as_mut_slice(), n);
+            let (mut h1, mut h2) = (h.clone(), h.clone());
+            let (mut z1, mut z2) = (DMatrix::identity(n, n), DMatrix::identity(n, n));
+            let (mut wr1, mut wi1, mut wr2, mut wi2) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+            lahqr(h1.as_mut_slice(), n, Some(z1.as_mut_slice()), true, &mut wr1, &mut wi1).unwrap();
+            // SAFETY: AVX2 checked above.
+            unsafe { lahqr_avx2(h2.as_mut_slice(), n, Some(z2.as_mut_slice()), true, &mut wr2, &mut wi2) }.unwrap();
+            let same = |x: &[f64], y: &[f64]| x.iter().zip(y).all(|(p, q)| p.to_bits() == q.to_bits());
+            assert!(same(h1.as_slice(), h2.as_slice()) && same(z1.as_slice(), z2.as_slice()), "n = {n}");
+            assert!(same(&wr1, &wr2) && same(&wi1, &wi2), "n = {n}");
+        }
+    }
+
     #[test]
     fn random_matrices_n_1_to_40_and_beyond() {
         let mut rng = Rng::new(1);

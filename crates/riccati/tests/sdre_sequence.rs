@@ -1,4 +1,5 @@
-//! Warm-started Newton–Kleinman (`riccati::newton::solve_care_warm`) against the direct solver
+//! Warm-started Newton–Kleinman (one `riccati::newton::WarmCare` for the whole sequence, as the
+//! SDRE loop uses it) against the direct solver
 //! along an SDRE sequence: 1000 slowly varying 12-state coupled orbit + attitude problems over one
 //! Proba-3-like orbit.
 //!
@@ -47,7 +48,7 @@
 
 use nalgebra::{DMatrix, Matrix3, Vector3};
 use riccati::care::{control_weight, solve_care, Method};
-use riccati::newton::{solve_care_warm, NewtonOptions};
+use riccati::newton::{NewtonOptions, WarmCare};
 use std::time::{Duration, Instant};
 
 const MU: f64 = 3.986004415e14;
@@ -293,6 +294,8 @@ fn warm_started_newton_kleinman_matches_the_direct_solver_along_an_orbit() {
     let period = 2.0 * std::f64::consts::PI * (SEMI_MAJOR_AXIS_M.powi(3) / MU).sqrt();
     let options = NewtonOptions::default();
     let mut previous: Option<DMatrix<f64>> = None;
+    let mut state = WarmCare::new(12);
+    let (mut exact_abscissa, mut worst_drift) = (0usize, 0.0_f64);
     let mut failures = Vec::new();
     let (mut newton, mut fallback, mut other) = (0usize, 0usize, 0usize);
     let mut newton_iterations = Vec::new();
@@ -323,7 +326,7 @@ fn warm_started_newton_kleinman_matches_the_direct_solver_along_an_orbit() {
         };
         let start_x = previous.take().unwrap_or_else(|| cold.x.clone());
         let start = Instant::now();
-        let warm = control_weight(&a, &b, &r).and_then(|g| solve_care_warm(&a, &g, &q, &start_x, &options));
+        let warm = control_weight(&a, &b, &r).and_then(|g| state.solve(&a, &g, &q, &start_x, &options));
         time_warm += start.elapsed();
         let warm = match warm {
             Ok(s) => s,
@@ -351,6 +354,10 @@ fn warm_started_newton_kleinman_matches_the_direct_solver_along_an_orbit() {
             worst_difference = (difference, k);
         }
         worst_residual_warm = worst_residual_warm.max(warm.diagnostics.residual);
+        if warm.diagnostics.abscissa_drift == 0.0 {
+            exact_abscissa += 1;
+        }
+        worst_drift = worst_drift.max(warm.diagnostics.abscissa_drift / warm.diagnostics.closed_loop_abscissa.abs());
         worst_residual_cold = worst_residual_cold.max(cold.diagnostics.residual);
         closest_abscissa = closest_abscissa.max(warm.diagnostics.closed_loop_abscissa);
         x_norms = (x_norms.0.min(cold.x.norm()), x_norms.1.max(cold.x.norm()));
@@ -380,6 +387,10 @@ fn warm_started_newton_kleinman_matches_the_direct_solver_along_an_orbit() {
     println!(
         "  Newton–Kleinman iterations: mean {mean_iterations:.2}, max {} (first at step {}; perigee is step 500)",
         most_iterations.0, most_iterations.1
+    );
+    println!(
+        "  new reference Schur forms at the result (exact abscissa): {exact_abscissa} of {STEPS}; \
+         max drift / |abscissa| {worst_drift:.3}"
     );
     println!("  max ‖X_warm − X_cold‖_F/‖X_cold‖_F = {:.3e} at step {}", worst_difference.0, worst_difference.1);
     println!("  max normalised residual: warm {worst_residual_warm:.2e}, cold {worst_residual_cold:.2e}");

@@ -64,7 +64,7 @@ fn line_search_never_increases_the_residual_model() {
 }
 
 #[test]
-fn reusable_buffers_give_the_same_answers_and_follow_the_size() {
+fn reusable_state_follows_the_size_and_reset_forgets_the_reference() {
     let mut rng = Rng::new(21);
     let mut warm = WarmCare::new(4);
     for &(n, m) in &[(4, 2), (4, 2), (7, 3), (4, 1)] {
@@ -72,9 +72,54 @@ fn reusable_buffers_give_the_same_answers_and_follow_the_size() {
         let g = control_weight(&a, &b, &r).unwrap();
         let cold = solve_care_g(&a, &g, &q).unwrap();
         let start = &cold.x * (1.0 + 1e-4);
-        let reused = warm.solve(&a, &g, &q, &start, &NewtonOptions::default()).unwrap();
+        // The reference of the previous (unrelated) problem is carried over:
+        // still the right answer.
+        let carried = warm.solve(&a, &g, &q, &start, &NewtonOptions::default()).unwrap();
+        assert!((&carried.x - &cold.x).norm() <= 1e-12 * cold.x.norm(), "n = {n}");
+        // After a reset, exactly what a fresh state computes.
+        warm.reset();
+        let reset = warm.solve(&a, &g, &q, &start, &NewtonOptions::default()).unwrap();
         let fresh = solve_care_warm(&a, &g, &q, &start, &NewtonOptions::default()).unwrap();
-        assert_eq!(reused.x, fresh.x, "n = {n}: buffers must not leak between solves");
-        assert!((&reused.x - &cold.x).norm() <= 1e-12 * cold.x.norm());
+        assert_eq!(reset.x, fresh.x, "n = {n}: nothing but the reference may carry over");
     }
+}
+
+#[test]
+fn a_sequence_reuses_the_schur_form_and_certifies_each_result() {
+    let mut rng = Rng::new(8);
+    let [a0, b, q, r] = random_care(&mut rng, 12, 6);
+    let a1 = rng.matrix(12, 12);
+    let g = control_weight(&a0, &b, &r).unwrap();
+    let mut x = solve_care_g(&a0, &g, &q).unwrap().x;
+    let mut warm = WarmCare::new(12);
+    let mut exact = 0;
+    for k in 1..=100 {
+        let a = &a0 + &a1 * (2e-4 * k as f64);
+        let s = warm.solve(&a, &g, &q, &x, &NewtonOptions::default()).unwrap();
+        let cold = solve_care_g(&a, &g, &q).unwrap();
+        assert_eq!(s.diagnostics.method, Method::NewtonKleinman, "step {k}");
+        let error = (&s.x - &cold.x).norm() / cold.x.norm();
+        assert!(error <= 1e-11, "step {k}: {error:e}");
+        assert!(s.diagnostics.residual <= 1e-13, "step {k}: {:e}", s.diagnostics.residual);
+        // The reported abscissa is within the drift of the true one here (a
+        // mildly non-normal closed loop), and the drift is bounded by the policy.
+        let true_abscissa = cold.diagnostics.closed_loop_abscissa;
+        let d = s.diagnostics;
+        assert!(
+            d.abscissa_drift <= NewtonOptions::default().max_relative_drift * d.closed_loop_abscissa.abs(),
+            "step {k}"
+        );
+        assert!(
+            (d.closed_loop_abscissa - true_abscissa).abs() <= 2.0 * d.abscissa_drift + 1e-12,
+            "step {k}: {} vs {true_abscissa} (drift {:e})",
+            d.closed_loop_abscissa,
+            d.abscissa_drift
+        );
+        if d.abscissa_drift == 0.0 {
+            exact += 1;
+        }
+        x = s.x;
+    }
+    // Most updates reuse the reference (no Schur form, drift > 0).
+    assert!(exact < 20, "{exact} of 100 updates needed a new Schur form");
 }
