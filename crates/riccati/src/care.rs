@@ -29,6 +29,7 @@
 
 use crate::accurate::{control_weight_split, residual_accurate};
 use crate::balance::balanced;
+use crate::dense::positive_definite;
 use crate::error::RiccatiError;
 use crate::inverse::{invert_in_place, InverseWorkspace};
 use crate::lyapunov::{solve_lyapunov_with_schur, symmetrize, LyapunovWorkspace};
@@ -157,7 +158,7 @@ fn solve(
     q: &DMatrix<f64>,
     options: &CareOptions,
 ) -> Result<CareSolution, RiccatiError> {
-    check_square_inputs(a, g, q, options.require_semidefinite_q)?;
+    check_square_inputs(a, g, q, options.require_semidefinite_q, &mut DMatrix::zeros(a.nrows(), a.nrows()))?;
     let n = a.nrows();
     if n == 0 {
         return Ok(CareSolution {
@@ -311,11 +312,15 @@ pub fn residual(a: &DMatrix<f64>, g: &DMatrix<f64>, q: &DMatrix<f64>, x: &DMatri
     res
 }
 
+/// Shapes, finiteness, symmetry of Q and G, G ⪰ 0 and (if asked) Q ⪰ 0;
+/// `scratch` (n×n) holds the Cholesky factors, so nothing is allocated unless
+/// an error is reported.
 pub(crate) fn check_square_inputs(
     a: &DMatrix<f64>,
     g: &DMatrix<f64>,
     q: &DMatrix<f64>,
     require_semidefinite_q: bool,
+    scratch: &mut DMatrix<f64>,
 ) -> Result<(), RiccatiError> {
     let n = a.nrows();
     for (name, m) in [("A", a), ("G", g), ("Q", q)] {
@@ -335,7 +340,7 @@ pub(crate) fn check_square_inputs(
             return Err(RiccatiError::NotSymmetric(name));
         }
         if name == "G" || require_semidefinite_q {
-            check_semidefinite(name, m)?;
+            check_semidefinite(name, m, scratch)?;
         }
     }
     Ok(())
@@ -345,14 +350,13 @@ pub(crate) fn check_square_inputs(
 /// Cholesky of `M + δ‖M‖_F I` exists iff (to rounding) λ_min(M) > −δ‖M‖_F.
 /// The cheap test (n³/6 flops) runs every solve; the eigenvalues are computed
 /// only to report a failure.
-fn check_semidefinite(name: &'static str, m: &DMatrix<f64>) -> Result<(), RiccatiError> {
+fn check_semidefinite(name: &'static str, m: &DMatrix<f64>, scratch: &mut DMatrix<f64>) -> Result<(), RiccatiError> {
     let n = m.nrows();
     let shift = 1e-12 * (n as f64) * m.norm();
     if shift == 0.0 {
         return Ok(()); // the zero matrix
     }
-    let shifted = m + DMatrix::identity(n, n) * shift;
-    if shifted.cholesky().is_some() {
+    if positive_definite(scratch, m, -shift) {
         return Ok(());
     }
     let min_eigenvalue = m.clone().symmetric_eigenvalues().min();
@@ -371,8 +375,15 @@ fn finite(name: &'static str, m: &DMatrix<f64>) -> Result<(), RiccatiError> {
 }
 
 fn is_symmetric(m: &DMatrix<f64>) -> bool {
-    let scale = m.norm();
-    (m - m.transpose()).norm() <= 1e-12 * scale.max(f64::MIN_POSITIVE) * (m.nrows().max(1) as f64)
+    let n = m.nrows();
+    let mut skew = 0.0;
+    for j in 0..n {
+        for i in j + 1..n {
+            let d = m[(i, j)] - m[(j, i)];
+            skew += 2.0 * d * d;
+        }
+    }
+    skew.sqrt() <= 1e-12 * m.norm().max(f64::MIN_POSITIVE) * (n.max(1) as f64)
 }
 
 /// The Hamiltonian `[A, −G; −Q, −Aᵀ]`.

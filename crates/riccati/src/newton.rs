@@ -176,12 +176,12 @@ impl WarmCare {
         x0: &DMatrix<f64>,
         options: &NewtonOptions,
     ) -> Result<CareSolution, RiccatiError> {
-        check_square_inputs(a, g, q, true)?;
-        if x0.nrows() != a.nrows() || x0.ncols() != a.nrows() || !x0.iter().all(|v| v.is_finite()) {
-            return Err(RiccatiError::DimensionMismatch("the warm start X0 must be a finite n×n matrix".into()));
-        }
         if self.at.nrows() != a.nrows() {
             *self = Self::new(a.nrows());
+        }
+        check_square_inputs(a, g, q, true, &mut self.tmp)?;
+        if x0.nrows() != a.nrows() || x0.ncols() != a.nrows() || !x0.iter().all(|v| v.is_finite()) {
+            return Err(RiccatiError::DimensionMismatch("the warm start X0 must be a finite n×n matrix".into()));
         }
         if a.nrows() == 0 {
             return fallback(a, g, q);
