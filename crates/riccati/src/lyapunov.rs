@@ -14,7 +14,7 @@
 //! a Sylvester system of order `p·q ≤ 4` (`p`, `q` the block sizes), solved in
 //! its Kronecker form `(I_q ⊗ T_kkᵀ + T_llᵀ ⊗ I_p) vec Y_kl = vec R_kl` by
 //! Gaussian elimination with partial pivoting on stack-allocated
-//! `Matrix4`/`Vector4`. Blocks are computed column by column, top to bottom.
+//! 4×4 arrays. Blocks are computed column by column, top to bottom.
 //!
 //! **Symmetry.** When `Q` is symmetric (up to `8·n·u·max|q_ij|`, see
 //! [`is_numerically_symmetric`]) so is `Y`, and only the blocks `k ≥ l` are
@@ -32,7 +32,10 @@
 //! test is relative to the pair, not to ‖A‖: stiff systems with a spread
 //! spectrum (CAREX 4.4, ‖A‖ ~ 1e12 with eigenvalues ~ 1e-2) are solvable.
 
-use nalgebra::{DMatrix, Matrix4, Vector4};
+use nalgebra::DMatrix;
+
+/// A Kronecker system of order ≤ 4, row-major: `m[row][col]`.
+type Small = [[f64; 4]; 4];
 
 use crate::error::RiccatiError;
 use crate::schur::{check_quasi_triangular, RealSchur};
@@ -313,8 +316,8 @@ pub(crate) fn solve_quasi_triangular(
 /// `R_kl = C_kl − Σ_{i<k} T_ikᵀ Y_il − Σ_{j<l} Y_kj T_jl`, as `vec R_kl`
 /// (column-major, index `a + p·b`). On the symmetric path `Y_kj` (`j < l ≤ k`)
 /// is read as `Y_jkᵀ`, a contiguous column.
-fn block_rhs(t: &[f64], y: &[f64], n: usize, k: Block, l: Block, symmetric: bool) -> Vector4<f64> {
-    let mut r = Vector4::zeros();
+fn block_rhs(t: &[f64], y: &[f64], n: usize, k: Block, l: Block, symmetric: bool) -> [f64; 4] {
+    let mut r = [0.0; 4];
     for b in 0..l.size {
         let col = l.start + b;
         let t_above_l = &t[col * n..col * n + l.start];
@@ -335,20 +338,20 @@ fn block_rhs(t: &[f64], y: &[f64], n: usize, k: Block, l: Block, symmetric: bool
 
 /// Kronecker matrix `I_q ⊗ T_kkᵀ + T_llᵀ ⊗ I_p` of the block equation
 /// `T_kkᵀ Y + Y T_ll = R` (`Y` p×q, `vec` column-major).
-fn block_matrix(t: &[f64], n: usize, k: Block, l: Block) -> Matrix4<f64> {
+fn block_matrix(t: &[f64], n: usize, k: Block, l: Block) -> Small {
     let (p, q) = (k.size, l.size);
     let at = |i: usize, j: usize| t[i + j * n];
-    let mut m = Matrix4::zeros();
+    let mut m = [[0.0; 4]; 4];
     for b in 0..q {
         for a in 0..p {
             let row = a + p * b;
             // (T_kkᵀ Y)(a, b) = Σ_a2 T_kk(a2, a) Y(a2, b)
             for a2 in 0..p {
-                m[(row, a2 + p * b)] += at(k.start + a2, k.start + a);
+                m[row][a2 + p * b] += at(k.start + a2, k.start + a);
             }
             // (Y T_ll)(a, b) = Σ_b2 Y(a, b2) T_ll(b2, b)
             for b2 in 0..q {
-                m[(row, a + p * b2)] += at(l.start + b2, l.start + b);
+                m[row][a + p * b2] += at(l.start + b2, l.start + b);
             }
         }
     }
@@ -357,7 +360,7 @@ fn block_matrix(t: &[f64], n: usize, k: Block, l: Block) -> Matrix4<f64> {
 
 /// Writes `vec Y_kl` into `y`; on the symmetric path also `Y_lk = Y_klᵀ`, and a
 /// 2×2 diagonal block is made exactly symmetric.
-fn store_block(y: &mut [f64], n: usize, k: Block, l: Block, x: &Vector4<f64>, symmetric: bool) {
+fn store_block(y: &mut [f64], n: usize, k: Block, l: Block, x: &[f64; 4], symmetric: bool) {
     let mut x = *x;
     if symmetric && k.start == l.start && k.size == 2 {
         let off = 0.5 * (x[1] + x[2]);
@@ -383,27 +386,28 @@ fn dot(x: &[f64], y: &[f64]) -> f64 {
 /// Solves the leading `d×d` system `m x = r` in place (`r` becomes `x`) by
 /// Gaussian elimination with partial pivoting (Golub & Van Loan Alg. 3.4.1).
 /// Returns `false` on a zero or non-finite pivot.
-fn gauss_solve(m: &mut Matrix4<f64>, r: &mut Vector4<f64>, d: usize) -> bool {
+fn gauss_solve(m: &mut Small, r: &mut [f64; 4], d: usize) -> bool {
     for col in 0..d {
         let mut piv = col;
         for row in col + 1..d {
-            if m[(row, col)].abs() > m[(piv, col)].abs() {
+            if m[row][col].abs() > m[piv][col].abs() {
                 piv = row;
             }
         }
-        let pivot = m[(piv, col)];
+        let pivot = m[piv][col];
         if pivot == 0.0 || !pivot.is_finite() {
             return false;
         }
         if piv != col {
-            m.swap_rows(piv, col);
-            r.swap_rows(piv, col);
+            m.swap(piv, col);
+            r.swap(piv, col);
         }
         for row in col + 1..d {
-            let f = m[(row, col)] / pivot;
+            let f = m[row][col] / pivot;
             if f != 0.0 {
-                for c in col + 1..d {
-                    m[(row, c)] -= f * m[(col, c)];
+                let pivot_row = m[col];
+                for (x, p) in m[row][col + 1..d].iter_mut().zip(&pivot_row[col + 1..d]) {
+                    *x -= f * p;
                 }
                 r[row] -= f * r[col];
             }
@@ -412,9 +416,9 @@ fn gauss_solve(m: &mut Matrix4<f64>, r: &mut Vector4<f64>, d: usize) -> bool {
     for row in (0..d).rev() {
         let mut s = r[row];
         for c in row + 1..d {
-            s -= m[(row, c)] * r[c];
+            s -= m[row][c] * r[c];
         }
-        r[row] = s / m[(row, row)];
+        r[row] = s / m[row][row];
     }
     true
 }
