@@ -284,14 +284,7 @@ pub(crate) fn solve_quasi_triangular(
             if k.size == 1 && l.size == 1 {
                 // Scalar block: (t_kk + t_ll) y_kl = r_kl.
                 let (row, col) = (k.start, l.start);
-                // block_rhs for 1×1 blocks, without the 4-vector.
-                let s1 = dot(&ts[row * n..row * n + row], &ys[col * n..col * n + row]);
-                let s2 = if symmetric {
-                    dot(&ys[row * n..row * n + col], &ts[col * n..col * n + col])
-                } else {
-                    ts[col * n..col * n + col].iter().enumerate().map(|(j, tj)| ys[row + j * n] * tj).sum()
-                };
-                let r = ys[row + col * n] - s1 - s2;
+                let r = entry_rhs(ts, ys, n, row, col, k, l, symmetric);
                 let d = ts[row + row * n] + ts[col + col * n];
                 if d == 0.0 || !d.is_finite() {
                     return Err(());
@@ -319,21 +312,25 @@ pub(crate) fn solve_quasi_triangular(
 fn block_rhs(t: &[f64], y: &[f64], n: usize, k: Block, l: Block, symmetric: bool) -> [f64; 4] {
     let mut r = [0.0; 4];
     for b in 0..l.size {
-        let col = l.start + b;
-        let t_above_l = &t[col * n..col * n + l.start];
-        let y_col = &y[col * n..col * n + k.start];
         for a in 0..k.size {
-            let row = k.start + a;
-            let s1 = dot(&t[row * n..row * n + k.start], y_col);
-            let s2 = if symmetric {
-                dot(&y[row * n..row * n + l.start], t_above_l)
-            } else {
-                t_above_l.iter().enumerate().map(|(j, tj)| y[row + j * n] * tj).sum()
-            };
-            r[a + k.size * b] = y[row + col * n] - s1 - s2;
+            r[a + k.size * b] = entry_rhs(t, y, n, k.start + a, l.start + b, k, l, symmetric);
         }
     }
     r
+}
+
+/// Entry `(row, col)` of `R_kl` (row in block k, col in block l).
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn entry_rhs(t: &[f64], y: &[f64], n: usize, row: usize, col: usize, k: Block, l: Block, symmetric: bool) -> f64 {
+    let t_above_l = &t[col * n..col * n + l.start];
+    let s1 = dot(&t[row * n..row * n + k.start], &y[col * n..col * n + k.start]);
+    let s2 = if symmetric {
+        dot(&y[row * n..row * n + l.start], t_above_l)
+    } else {
+        t_above_l.iter().enumerate().map(|(j, tj)| y[row + j * n] * tj).sum()
+    };
+    y[row + col * n] - s1 - s2
 }
 
 /// Kronecker matrix `I_q ⊗ T_kkᵀ + T_llᵀ ⊗ I_p` of the block equation

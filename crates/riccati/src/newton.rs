@@ -113,8 +113,6 @@ pub struct WarmCare {
     has_reference: bool,
     /// Uᵀ.
     reference_ut: DMatrix<f64>,
-    /// Abscissa of T.
-    reference_abscissa: f64,
     /// Diagonal blocks of T.
     blocks: Vec<(usize, usize)>,
     schur_work: SchurWorkspace,
@@ -147,7 +145,6 @@ impl WarmCare {
             reference: RealSchur { q: z(), t: z() },
             has_reference: false,
             reference_ut: z(),
-            reference_abscissa: f64::NAN,
             blocks: Vec::with_capacity(n),
             schur_work: SchurWorkspace::new(n),
             at: z(),
@@ -187,24 +184,17 @@ impl WarmCare {
             return fallback(a, g, q);
         }
         match self.iterate(a, g, q, x0, options) {
-            Some(outcome) => {
-                // X = U X̃ Uᵀ.
-                mul_into(&mut self.tmp, 1.0, &self.reference.q, &self.xt, 0.0);
-                let mut x = DMatrix::zeros(a.nrows(), a.nrows());
-                mul_into(&mut x, 1.0, &self.tmp, &self.reference_ut, 0.0);
-                symmetrize(&mut x);
-                Ok(CareSolution {
-                    x,
-                    diagnostics: Diagnostics {
-                        residual: outcome.residual,
-                        closed_loop_abscissa: outcome.abscissa,
-                        abscissa_drift: outcome.drift,
-                        iterations: outcome.iterations,
-                        refinement_steps: 0,
-                        method: Method::NewtonKleinman,
-                    },
-                })
-            }
+            Some(outcome) => Ok(CareSolution {
+                x: self.tmp2.clone(),
+                diagnostics: Diagnostics {
+                    residual: outcome.residual,
+                    closed_loop_abscissa: outcome.abscissa,
+                    abscissa_drift: outcome.drift,
+                    iterations: outcome.iterations,
+                    refinement_steps: 0,
+                    method: Method::NewtonKleinman,
+                },
+            }),
             None => {
                 self.has_reference = false;
                 fallback(a, g, q)
@@ -255,7 +245,7 @@ impl WarmCare {
                     || residual <= options.residual_tolerance
                     || predicted <= options.predicted_error)
             {
-                return self.verify(a, g, q, options, iteration, residual);
+                return self.verify(a, g, options, iteration, residual);
             }
             if iteration == options.max_iterations {
                 return None;
@@ -292,12 +282,12 @@ impl WarmCare {
     }
 
     /// Certify the result (see the module documentation); a new reference at
-    /// the result when the certificate fails or the drift is too large.
+    /// the result when the certificate fails or the drift is too large. Leaves
+    /// the result X = U X̃ Uᵀ in `tmp2`.
     fn verify(
         &mut self,
         a: &DMatrix<f64>,
         g: &DMatrix<f64>,
-        q: &DMatrix<f64>,
         options: &NewtonOptions,
         iterations: usize,
         residual: f64,
@@ -318,17 +308,16 @@ impl WarmCare {
         add_transpose(&mut self.step, &self.tmp2);
         let x_norm = self.xt.norm();
         let rounding = 4.0 * (n as f64) * f64::EPSILON;
-        let certified = drift <= options.max_relative_drift * self.reference_abscissa.abs()
+        let certified = drift <= options.max_relative_drift * self.reference.spectral_abscissa().abs()
             && positive_definite(&mut self.tmp2, &self.xt, rounding * x_norm)
             && positive_definite(&mut self.res, &self.step, 2.0 * rounding * m_norm * x_norm);
-        if certified {
-            return Some(Outcome { iterations, residual, abscissa: self.reference_abscissa, drift });
-        }
-        // Exact abscissa: new reference at the result (X̃ re-expressed in it).
         self.back_to_original();
+        if certified {
+            return Some(Outcome { iterations, residual, abscissa: self.reference.spectral_abscissa(), drift });
+        }
+        // Exact abscissa: new reference at the result.
         self.new_reference(a, g)?;
-        self.transform_problem(a, g, q);
-        Some(Outcome { iterations, residual, abscissa: self.reference_abscissa, drift: 0.0 })
+        Some(Outcome { iterations, residual, abscissa: self.reference.spectral_abscissa(), drift: 0.0 })
     }
 
     /// `tmp2 ← X = U X̃ Uᵀ` (the current iterate in original coordinates).
@@ -345,9 +334,8 @@ impl WarmCare {
         mul_into(&mut self.tmp, -1.0, g, &self.tmp2, 1.0);
         RealSchur::compute_into(&self.tmp, &mut self.reference, &mut self.schur_work).ok()?;
         self.reference.q.transpose_to(&mut self.reference_ut);
-        self.reference_abscissa = self.reference.spectral_abscissa();
         self.reference.blocks_into(&mut self.blocks);
-        self.has_reference = self.reference_abscissa < 0.0;
+        self.has_reference = self.reference.spectral_abscissa() < 0.0;
         self.has_reference.then_some(())
     }
 
