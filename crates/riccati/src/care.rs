@@ -438,18 +438,12 @@ fn matrix_sign(mut z: DMatrix<f64>, max_iterations: usize) -> Result<(DMatrix<f6
     let mut previous_change = f64::INFINITY;
     for iteration in 1..=max_iterations {
         inverse.copy_from(&z);
-        let log_det = invert_in_place(&mut inverse, &mut work).ok_or_else(|| {
+        invert_in_place(&mut inverse, &mut work).ok_or_else(|| {
             RiccatiError::NoStabilisingSolution("a sign-function iterate is singular (eigenvalue at 0)".into())
         })?;
+        let log_det = if scaling { work.log_abs_determinant() } else { f64::NAN };
         let c = if scaling && log_det.is_finite() { (log_det / dim as f64).exp() } else { 1.0 };
-        // z ← (z/c + c z⁻¹)/2, and the relative change, in one pass.
-        let (mut change, mut size) = (0.0, 0.0);
-        for (x, y) in z.as_mut_slice().iter_mut().zip(inverse.as_slice()) {
-            let next = 0.5 * (*x / c + c * y);
-            change += (next - *x) * (next - *x);
-            size += next * next;
-            *x = next;
-        }
+        let (change, size) = sign_step(z.as_mut_slice(), inverse.as_slice(), c);
         let change = (change / size).sqrt();
         // Scaling speeds up the start and would spoil the quadratic end phase.
         if change < 1e-2 {
@@ -476,6 +470,33 @@ fn matrix_sign(mut z: DMatrix<f64>, max_iterations: usize) -> Result<(DMatrix<f6
     // change. The last iterate still carries an approximate stable subspace;
     // Newton refinement and the acceptance tests of the caller decide.
     Ok((z, max_iterations))
+}
+
+/// One Newton step `z ← (z/c + c z⁻¹)/2` (`inverse` = z⁻¹) and the squared
+/// Frobenius norms of the change and of the new z, in one pass. The sums run
+/// in four lanes: independent chains the compiler can vectorise, where one
+/// running sum would make every entry wait for the previous one's addition.
+fn sign_step(z: &mut [f64], inverse: &[f64], c: f64) -> (f64, f64) {
+    const LANES: usize = 4;
+    let mut change = [0.0; LANES];
+    let mut size = [0.0; LANES];
+    let mut step = |x: &mut f64, y: f64, lane: usize| {
+        let next = 0.5 * (*x / c + c * y);
+        change[lane] += (next - *x) * (next - *x);
+        size[lane] += next * next;
+        *x = next;
+    };
+    let mut zs = z.chunks_exact_mut(LANES);
+    let mut ys = inverse.chunks_exact(LANES);
+    for (x, y) in (&mut zs).zip(&mut ys) {
+        for lane in 0..LANES {
+            step(&mut x[lane], y[lane], lane);
+        }
+    }
+    for (x, &y) in zs.into_remainder().iter_mut().zip(ys.remainder()) {
+        step(x, y, 0);
+    }
+    (change.iter().sum(), size.iter().sum())
 }
 
 /// Whether rounding in the plain residual can limit the accuracy of X: the

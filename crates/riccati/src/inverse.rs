@@ -3,130 +3,263 @@
 //! §3.4), with log|det A| from the pivots: the kernel of the matrix sign
 //! function.
 //!
-//! Every update is an axpy down a column of the column-major storage, so the
-//! inner loop is contiguous and vectorises; no allocation beyond the caller's
-//! pivot buffer.
+//! Each elimination step k is a rank-one update `a_ij ← a_ij − f_i r_j` of
+//! every column j ≠ k, with the multipliers f (column k) and the scaled pivot
+//! row r. For speed the steps go in pairs: step k+1 needs only column k+1 and
+//! row k+1 after step k (O(n) work), so both rank-one updates of the other
+//! columns are then made in one pass, `a ← (a − f r_j) − f' r'_j`, with the
+//! same operations in the same order as two passes but half the loads and
+//! stores. The pass runs down the columns in blocks of [`ROWS`] rows, so the
+//! blocks of f and f' stay in registers.
+//!
+//! Every update is a fused multiply-add `fma(−f, r, a)` (one rounding). The
+//! kernel is compiled twice, for AVX2 + FMA and portable, and picked at run
+//! time; the portable build computes the same fused operations (with
+//! `f64::mul_add`, exact in software on a CPU without FMA, only slower), so
+//! the result is bit for bit the same on every machine.
+//!
+//! No allocation once the workspace has seen the size.
 
 use nalgebra::DMatrix;
+
+/// Rows per register block of the fused update.
+const ROWS: usize = 8;
 
 /// Scratch space of [`invert_in_place`], reused across calls.
 #[derive(Debug, Clone, Default)]
 pub(crate) struct InverseWorkspace {
-    pivots: Vec<usize>,
-    /// Column k of the current step (the multipliers), with a zero at k.
-    column: Vec<f64>,
-    /// Row k of the current step divided by the pivot, with a zero at k.
-    row: Vec<f64>,
+    /// Row interchanges: step k swapped rows k and `interchanges[k]`.
+    interchanges: Vec<usize>,
+    /// The pivots, in elimination order.
+    pivots: Vec<f64>,
+    /// −f of the first step of a pair (0 at its pivot row).
+    f1: Vec<f64>,
+    /// −f of the second step (0 at its pivot row).
+    f2: Vec<f64>,
+    /// r of the first step (0 in the two pivot columns).
+    r1: Vec<f64>,
+    /// r of the second step (0 in the two pivot columns).
+    r2: Vec<f64>,
 }
 
-/// Replace `a` by its inverse; returns `Σ log|pivot| = log|det a|`, or `None`
-/// for a (numerically) singular matrix (a zero pivot or non-finite result).
+impl InverseWorkspace {
+    /// log|det A| = Σ log|pivot| of the last successful inversion (a
+    /// logarithm per pivot, so only on demand).
+    pub(crate) fn log_abs_determinant(&self) -> f64 {
+        self.pivots.iter().fold(0.0, |sum, p| sum + p.abs().ln())
+    }
+}
+
+/// Replace `a` by its inverse, or return `None` for a (numerically) singular
+/// matrix (a zero pivot or a non-finite result); then `a` holds garbage.
 ///
-/// Compiled for AVX2 when the CPU has it. The arithmetic is the same IEEE
-/// operations in the same order either way (no fused multiply-add), so the
-/// result is bit for bit the same on every x86-64 machine; only the vector
-/// width changes.
-pub(crate) fn invert_in_place(a: &mut DMatrix<f64>, work: &mut InverseWorkspace) -> Option<f64> {
+/// The same bits on every machine (see the module documentation).
+pub(crate) fn invert_in_place(a: &mut DMatrix<f64>, work: &mut InverseWorkspace) -> Option<()> {
     let n = a.nrows();
     debug_assert_eq!(n, a.ncols());
-    for v in [&mut work.column, &mut work.row] {
+    for v in [&mut work.f1, &mut work.f2, &mut work.r1, &mut work.r2, &mut work.pivots] {
         v.clear();
         v.resize(n, 0.0);
     }
-    work.pivots.clear();
-    work.pivots.resize(n, 0);
+    work.interchanges.clear();
+    work.interchanges.resize(n, 0);
     #[cfg(target_arch = "x86_64")]
-    if std::is_x86_feature_detected!("avx2") {
-        // SAFETY: the CPU supports AVX2 (checked just above).
+    if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
+        // SAFETY: the CPU supports AVX2 and FMA (checked just above).
         return unsafe { invert_avx2(a.as_mut_slice(), n, work) };
     }
     invert_portable(a.as_mut_slice(), n, work)
 }
 
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn invert_avx2(data: &mut [f64], n: usize, work: &mut InverseWorkspace) -> Option<f64> {
+#[target_feature(enable = "avx2,fma")]
+fn invert_avx2(data: &mut [f64], n: usize, work: &mut InverseWorkspace) -> Option<()> {
     invert_portable(data, n, work)
 }
 
 /// Gauss–Jordan on the column-major `n × n` `data`; `work` sized to n.
 #[inline(always)]
-fn invert_portable(data: &mut [f64], n: usize, work: &mut InverseWorkspace) -> Option<f64> {
-    let mut log_det = 0.0;
-    for k in 0..n {
-        // Pivot: largest |a_ik|, i ≥ k; swap rows k and p.
-        let mut p = k;
-        let mut magnitude = -1.0;
-        for (i, x) in data[k * n + k..(k + 1) * n].iter().enumerate() {
-            if x.abs() > magnitude {
-                (p, magnitude) = (k + i, x.abs());
-            }
-        }
-        if magnitude == 0.0 || !magnitude.is_finite() {
-            return None;
-        }
-        work.pivots[k] = p;
-        if p != k {
-            for col in data.chunks_exact_mut(n) {
-                col.swap(k, p);
-            }
-        }
-        let pivot = data[k * n + k];
-        log_det += pivot.abs().ln();
-        let inv_pivot = 1.0 / pivot;
-        // Rank-one update of every column j ≠ k: a_·j ← a_·j − f r_j with the
-        // multipliers f = a_·k (f_k = 0) and r_j = a_kj / pivot (r_k = 0); row k
-        // then holds r and column k becomes −f / pivot with 1/pivot at k.
-        work.column.copy_from_slice(&data[k * n..(k + 1) * n]);
-        work.column[k] = 0.0;
-        for (r, col) in work.row.iter_mut().zip(data.chunks_exact(n)) {
-            *r = col[k] * inv_pivot;
-        }
-        work.row[k] = 0.0;
-        rank_one_update(data, n, &work.column, &work.row);
-        for (col, &r) in data.chunks_exact_mut(n).zip(&work.row) {
-            col[k] = r;
-        }
-        for (x, &f) in data[k * n..(k + 1) * n].iter_mut().zip(&work.column) {
-            *x = -f * inv_pivot;
-        }
-        data[k * n + k] = inv_pivot;
-    }
-    // Row swaps of A are column swaps of A⁻¹, undone in reverse order.
-    for k in (0..n).rev() {
-        let p = work.pivots[k];
-        if p != k {
-            let (lo, hi) = (k.min(p), k.max(p));
-            let (left, right) = data.split_at_mut(hi * n);
-            left[lo * n..(lo + 1) * n].swap_with_slice(&mut right[..n]);
+fn invert_portable(data: &mut [f64], n: usize, work: &mut InverseWorkspace) -> Option<()> {
+    let mut k = 0;
+    while k < n {
+        if k + 1 < n {
+            two_steps(data, n, k, work)?;
+            k += 2;
+        } else {
+            one_step(data, n, k, work)?;
+            k += 1;
         }
     }
-    data.iter().all(|x| x.is_finite()).then_some(log_det)
+    finish(data, n, &work.interchanges)
 }
 
-/// `A ← A − f rᵀ` on the column-major n-row `data`. `f` is not part of
-/// `data`, so the inner loop vectorises without alias checks. Rows in blocks
-/// of [`ROWS`]: a block of `f` stays in registers while the loop runs across
-/// the columns.
+/// Row interchanges of A are column interchanges of A⁻¹, undone in reverse
+/// order; then the finiteness check.
 #[inline(always)]
-fn rank_one_update(data: &mut [f64], n: usize, f: &[f64], r: &[f64]) {
-    const ROWS: usize = 8;
+fn finish(data: &mut [f64], n: usize, interchanges: &[usize]) -> Option<()> {
+    for (k, &p) in interchanges.iter().enumerate().rev() {
+        if p != k {
+            let (left, right) = data.split_at_mut(p * n);
+            left[k * n..(k + 1) * n].swap_with_slice(&mut right[..n]);
+        }
+    }
+    data.iter().all(|x| x.is_finite()).then_some(())
+}
+
+/// The row of the largest |a_ik|, i ≥ k, in column `col` (the first on
+/// ties), or `None` if it is 0 or not finite.
+#[inline(always)]
+fn pivot_row(col: &[f64], k: usize) -> Option<usize> {
+    let mut p = k;
+    let mut magnitude = -1.0;
+    for (i, x) in col[k..].iter().enumerate() {
+        if x.abs() > magnitude {
+            (p, magnitude) = (k + i, x.abs());
+        }
+    }
+    (magnitude != 0.0 && magnitude.is_finite()).then_some(p)
+}
+
+/// Interchange rows k and p of every column.
+#[inline(always)]
+fn swap_rows(data: &mut [f64], n: usize, k: usize, p: usize) {
+    if p != k {
+        for col in data.chunks_exact_mut(n) {
+            col.swap(k, p);
+        }
+    }
+}
+
+/// Steps k and k + 1 (both rank-one updates in one pass).
+#[inline(always)]
+fn two_steps(data: &mut [f64], n: usize, k: usize, work: &mut InverseWorkspace) -> Option<()> {
+    let l = k + 1;
+    // Step k: pivot, multipliers −f1 (0 at k), scaled row r1.
+    let p = pivot_row(&data[k * n..(k + 1) * n], k)?;
+    work.interchanges[k] = p;
+    swap_rows(data, n, k, p);
+    let pivot1 = data[k * n + k];
+    work.pivots[k] = pivot1;
+    let inv1 = 1.0 / pivot1;
+    for (f, &a) in work.f1.iter_mut().zip(&data[k * n..(k + 1) * n]) {
+        *f = -a;
+    }
+    work.f1[k] = 0.0;
+    for (r, col) in work.r1.iter_mut().zip(data.chunks_exact(n)) {
+        *r = col[k] * inv1;
+    }
+    // Column l after step k; then step l's pivot among rows ≥ l.
+    let r1l = work.r1[l];
+    for (a, &f) in data[l * n..(l + 1) * n].iter_mut().zip(&work.f1) {
+        *a = f.mul_add(r1l, *a);
+    }
+    data[l * n + k] = r1l;
+    let q = pivot_row(&data[l * n..(l + 1) * n], l)?;
+    work.interchanges[l] = q;
+    // Interchanging rows l and q commutes with step k once f1 is interchanged
+    // too (r1 comes from row k, which neither touches).
+    swap_rows(data, n, l, q);
+    work.f1.swap(l, q);
+    let pivot2 = data[l * n + l];
+    work.pivots[l] = pivot2;
+    let inv2 = 1.0 / pivot2;
+    for (f, &a) in work.f2.iter_mut().zip(&data[l * n..(l + 1) * n]) {
+        *f = -a;
+    }
+    work.f2[l] = 0.0;
+    // Column k after step k: −f1/pivot1 with 1/pivot1 at k (stored as f1·inv1
+    // since f1 is already negated).
+    for (a, &f) in data[k * n..(k + 1) * n].iter_mut().zip(&work.f1) {
+        *a = f * inv1;
+    }
+    data[k * n + k] = inv1;
+    // r2_j = (row l after step k)_j / pivot2, for every column j ≠ l.
+    let f1l = work.f1[l];
+    for (j, (r2, col)) in work.r2.iter_mut().zip(data.chunks_exact(n)).enumerate() {
+        let after_k = if j == k { col[l] } else { f1l.mul_add(work.r1[j], col[l]) };
+        *r2 = after_k * inv2;
+    }
+    let r2k = work.r2[k];
+    // The fused pass skips both pivot columns (r = 0 there makes it a no-op
+    // up to the sign of zeros; they are rewritten below).
+    work.r1[k] = 0.0;
+    work.r1[l] = 0.0;
+    work.r2[k] = 0.0;
+    work.r2[l] = 0.0;
+    fused_update(data, n, &work.f1, &work.r1, &work.f2, &work.r2);
+    // Rows k and l of the other columns: row k was r1 after step k, then got
+    // step l's update; row l becomes r2.
+    let f2k = work.f2[k];
+    for (j, col) in data.chunks_exact_mut(n).enumerate() {
+        if j != k && j != l {
+            col[k] = f2k.mul_add(work.r2[j], work.r1[j]);
+            col[l] = work.r2[j];
+        }
+    }
+    // Column k: step l's update with r2k, then r2k in row l.
+    for (a, &f) in data[k * n..(k + 1) * n].iter_mut().zip(&work.f2) {
+        *a = f.mul_add(r2k, *a);
+    }
+    data[k * n + l] = r2k;
+    // Column l: −f2/pivot2 with 1/pivot2 at l.
+    for (a, &f) in data[l * n..(l + 1) * n].iter_mut().zip(&work.f2) {
+        *a = f * inv2;
+    }
+    data[l * n + l] = inv2;
+    Some(())
+}
+
+/// Step k alone (the last one when n is odd).
+#[inline(always)]
+fn one_step(data: &mut [f64], n: usize, k: usize, work: &mut InverseWorkspace) -> Option<()> {
+    let p = pivot_row(&data[k * n..(k + 1) * n], k)?;
+    work.interchanges[k] = p;
+    swap_rows(data, n, k, p);
+    let pivot = data[k * n + k];
+    work.pivots[k] = pivot;
+    let inv = 1.0 / pivot;
+    for (f, &a) in work.f1.iter_mut().zip(&data[k * n..(k + 1) * n]) {
+        *f = -a;
+    }
+    work.f1[k] = 0.0;
+    for (j, col) in data.chunks_exact_mut(n).enumerate() {
+        if j != k {
+            let r = col[k] * inv;
+            for (a, &f) in col.iter_mut().zip(&work.f1) {
+                *a = f.mul_add(r, *a);
+            }
+            col[k] = r;
+        }
+    }
+    for (a, &f) in data[k * n..(k + 1) * n].iter_mut().zip(&work.f1) {
+        *a = f * inv;
+    }
+    data[k * n + k] = inv;
+    Some(())
+}
+
+/// `a_·j ← fma(g, s_j, fma(f, r_j, a_·j))` for every column j: two rank-one
+/// updates (f and g already negated) in one pass, rows in blocks of [`ROWS`]
+/// so the blocks of f and g stay in registers across the columns.
+#[inline(always)]
+fn fused_update(data: &mut [f64], n: usize, f: &[f64], r: &[f64], g: &[f64], s: &[f64]) {
     let blocks = n / ROWS;
     for b in 0..blocks {
         let lo = b * ROWS;
         let fb: [f64; ROWS] = f[lo..lo + ROWS].try_into().expect("a full block");
-        for (col, &t) in data.chunks_exact_mut(n).zip(r) {
+        let gb: [f64; ROWS] = g[lo..lo + ROWS].try_into().expect("a full block");
+        for ((col, &rj), &sj) in data.chunks_exact_mut(n).zip(r).zip(s) {
             let x: &mut [f64; ROWS] = (&mut col[lo..lo + ROWS]).try_into().expect("a full block");
-            for (x, y) in x.iter_mut().zip(fb) {
-                *x -= y * t;
+            for ((x, &fi), &gi) in x.iter_mut().zip(&fb).zip(&gb) {
+                *x = gi.mul_add(sj, fi.mul_add(rj, *x));
             }
         }
     }
     let lo = blocks * ROWS;
     if lo < n {
-        for (col, &t) in data.chunks_exact_mut(n).zip(r) {
-            for (x, &y) in col[lo..].iter_mut().zip(&f[lo..]) {
-                *x -= y * t;
+        for ((col, &rj), &sj) in data.chunks_exact_mut(n).zip(r).zip(s) {
+            for ((x, &fi), &gi) in col[lo..].iter_mut().zip(&f[lo..]).zip(&g[lo..]) {
+                *x = gi.mul_add(sj, fi.mul_add(rj, *x));
             }
         }
     }
@@ -141,10 +274,11 @@ mod tests {
     fn inverts_random_matrices_and_gives_the_determinant() {
         let mut rng = Rng::new(17);
         let mut work = InverseWorkspace::default();
-        for n in 1..=30 {
+        for n in 1..=50 {
             let a = rng.matrix(n, n);
             let mut inv = a.clone();
-            let log_det = invert_in_place(&mut inv, &mut work).unwrap();
+            invert_in_place(&mut inv, &mut work).unwrap();
+            let log_det = work.log_abs_determinant();
             let error = (&a * &inv - DMatrix::identity(n, n)).norm();
             let condition = a.norm() * inv.norm();
             assert!(error <= 1e-15 * condition * n as f64, "n = {n}: {error:e} (κ ~ {condition:e})");
@@ -158,22 +292,43 @@ mod tests {
     #[test]
     #[cfg(target_arch = "x86_64")]
     fn avx2_build_is_bitwise_identical() {
-        if !std::is_x86_feature_detected!("avx2") {
+        if !(std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma")) {
             return;
         }
         let mut rng = Rng::new(3);
-        for n in [1, 5, 8, 12, 17, 24, 42] {
+        for n in [1, 2, 3, 5, 8, 12, 17, 24, 42, 43] {
             let a = rng.matrix(n, n);
             let (mut x, mut y) = (a.clone(), a.clone());
             let mut work = InverseWorkspace::default();
             invert_in_place(&mut x, &mut work).unwrap();
-            let log_det_portable = invert_portable(y.as_mut_slice(), n, &mut work).unwrap();
+            invert_portable(y.as_mut_slice(), n, &mut work).unwrap();
+            let log_det_portable = work.log_abs_determinant();
             let mut z = a.clone();
             // SAFETY: AVX2 checked above.
-            let log_det_avx2 = unsafe { invert_avx2(z.as_mut_slice(), n, &mut work) }.unwrap();
+            unsafe { invert_avx2(z.as_mut_slice(), n, &mut work) }.unwrap();
+            let log_det_avx2 = work.log_abs_determinant();
             assert_eq!(log_det_portable.to_bits(), log_det_avx2.to_bits());
             assert!(y.iter().zip(z.iter()).all(|(p, q)| p.to_bits() == q.to_bits()), "n = {n}");
             assert!(x.iter().zip(z.iter()).all(|(p, q)| p.to_bits() == q.to_bits()), "n = {n}");
+        }
+    }
+
+    /// The paired steps must give exactly what the textbook order (one
+    /// rank-one update after the other) gives.
+    #[test]
+    fn paired_steps_equal_single_steps_bit_for_bit() {
+        let mut rng = Rng::new(11);
+        let mut work = InverseWorkspace::default();
+        for n in [2, 3, 4, 7, 8, 9, 16, 24, 31, 42] {
+            let a = rng.matrix(n, n);
+            let mut paired = a.clone();
+            invert_in_place(&mut paired, &mut work).unwrap();
+            let mut single = a.clone();
+            for k in 0..n {
+                one_step(single.as_mut_slice(), n, k, &mut work).unwrap();
+            }
+            finish(single.as_mut_slice(), n, &work.interchanges).unwrap();
+            assert!(paired.iter().zip(single.iter()).all(|(p, q)| p.to_bits() == q.to_bits()), "n = {n}");
         }
     }
 
