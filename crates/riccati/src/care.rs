@@ -16,7 +16,8 @@
 //!    Newton iteration `Z ← (Z/c + cZ⁻¹)/2` with determinant scaling
 //!    `c = |det Z|^(1/2n)` while far from convergence.
 //! 3. The stable invariant subspace is the null space of `W + I`, W = sign(H),
-//!    so `[W12; W22 + I] X = −[W11 + I; W21]`, solved by least squares (QR).
+//!    so `[W12; W22 + I] X = −[W11 + I; W21]`, solved by least squares
+//!    (Householder QR, [`crate::least_squares`]).
 //! 4. Newton refinement: `(A − GX)ᵀΔ + Δ(A − GX) = −Res(X)`, X ← X + Δ, while
 //!    the residual decreases (Kleinman 1968; the Lyapunov equations by
 //!    Bartels–Stewart, [`crate::lyapunov`]).
@@ -32,6 +33,7 @@ use crate::balance::balanced;
 use crate::dense::positive_definite;
 use crate::error::RiccatiError;
 use crate::inverse::{invert_in_place, InverseWorkspace};
+use crate::least_squares;
 use crate::lyapunov::{solve_lyapunov_with_schur, symmetrize, LyapunovWorkspace};
 use crate::schur::{spectral_abscissa_of, RealSchur, SchurWorkspace};
 use crate::structure::{stabilisability, DEFAULT_RANK_TOLERANCE};
@@ -417,11 +419,10 @@ fn sign_function_solution(
         lhs[(n + i, i)] += 1.0;
         rhs[(i, i)] -= 1.0;
     }
-    let qr = lhs.qr();
-    qr.q_tr_mul(&mut rhs);
-    let mut x = qr.r().solve_upper_triangular(&rhs.rows(0, n)).ok_or_else(|| {
+    least_squares::solve_in_place(&mut lhs, &mut rhs).ok_or_else(|| {
         RiccatiError::NoStabilisingSolution("the stable invariant subspace has no graph form [I; X]".into())
     })?;
+    let mut x = rhs.rows(0, n).into_owned();
     if !x.iter().all(|v| v.is_finite()) {
         return Err(RiccatiError::NoStabilisingSolution("the stable subspace gives a non-finite X".into()));
     }

@@ -20,6 +20,7 @@ mod dense;
 pub mod error;
 mod hessenberg;
 mod inverse;
+mod least_squares;
 pub mod lyapunov;
 pub mod newton;
 pub mod schur;

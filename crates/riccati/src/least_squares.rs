@@ -1,0 +1,126 @@
+//! Linear least squares `min ‖A X − B‖_F` for a tall, full-column-rank A by
+//! Householder QR (Golub & Van Loan, *Matrix Computations*, 4th ed., §5.1–5.3;
+//! the reflector as LAPACK's `dlarfg`): each reflector is applied to the
+//! remaining columns of A and to B as soon as it is formed, then `R X = (QᵀB)₁`
+//! is solved by back substitution. Columns are contiguous (column-major), so
+//! every inner loop is a dot product or an axpy down a column. No allocation.
+//!
+//! Used for step 3 of the direct CARE solver, `[W12; W22 + I] X = −[W11 + I; W21]`.
+
+use nalgebra::DMatrix;
+
+/// Overwrite the leading `n` rows of `b` with the least-squares solution of
+/// `a x = b` (a: m × n, m ≥ n; b: m × k); `a` is destroyed. `None` if R has
+/// a zero on its diagonal (A rank-deficient to working precision).
+pub(crate) fn solve_in_place(a: &mut DMatrix<f64>, b: &mut DMatrix<f64>) -> Option<()> {
+    let (m, n) = a.shape();
+    assert!(m >= n && b.nrows() == m, "least squares: A must be tall and B conform to it");
+    if m == 0 {
+        return Some(());
+    }
+    let (a, b) = (a.as_mut_slice(), b.as_mut_slice());
+    for j in 0..n {
+        let (done, rest) = a.split_at_mut((j + 1) * m);
+        let column = &mut done[j * m..];
+        let Some(tau) = reflector(&mut column[j..]) else { continue };
+        let v = &column[j..];
+        for c in rest.chunks_exact_mut(m).chain(b.chunks_exact_mut(m)) {
+            reflect(v, tau, &mut c[j..]);
+        }
+    }
+    // Back substitution, one right-hand side at a time: x_i = b_i / r_ii,
+    // then b_0..i −= x_i r_0..i,i (an axpy down column i of R).
+    for c in b.chunks_exact_mut(m) {
+        for i in (0..n).rev() {
+            let r_ii = a[i * m + i];
+            if r_ii == 0.0 {
+                return None;
+            }
+            let x = c[i] / r_ii;
+            c[i] = x;
+            for (y, &r) in c[..i].iter_mut().zip(&a[i * m..i * m + i]) {
+                *y -= x * r;
+            }
+        }
+    }
+    Some(())
+}
+
+/// Turn `x` into `[β; v₂…]` with `(I − τ v vᵀ) x = β e₁` (v₁ = 1 implied) and
+/// return τ; `None` when x is already a multiple of e₁ (no reflection).
+fn reflector(x: &mut [f64]) -> Option<f64> {
+    let (alpha, tail) = x.split_first_mut().expect("a non-empty column");
+    let tail_norm = dot(tail, tail).sqrt();
+    if tail_norm == 0.0 {
+        return None;
+    }
+    let beta = -alpha.signum() * alpha.hypot(tail_norm);
+    let tau = (beta - *alpha) / beta;
+    let scale = 1.0 / (*alpha - beta);
+    for t in tail.iter_mut() {
+        *t *= scale;
+    }
+    *alpha = beta;
+    Some(tau)
+}
+
+/// `c ← (I − τ v vᵀ) c` with `v = [1; v[1..]]`.
+fn reflect(v: &[f64], tau: f64, c: &mut [f64]) {
+    let w = c[0] + dot(&v[1..], &c[1..]);
+    let tw = tau * w;
+    c[0] -= tw;
+    for (c, &v) in c[1..].iter_mut().zip(&v[1..]) {
+        *c -= tw * v;
+    }
+}
+
+/// xᵀy summed in four lanes: independent chains that vectorise, where one
+/// running sum would wait on every addition.
+fn dot(x: &[f64], y: &[f64]) -> f64 {
+    const LANES: usize = 4;
+    let mut sum = [0.0; LANES];
+    let (xs, ys) = (x.chunks_exact(LANES), y.chunks_exact(LANES));
+    let tail: f64 = xs.remainder().iter().zip(ys.remainder()).map(|(a, b)| a * b).sum();
+    for (a, b) in xs.zip(ys) {
+        for lane in 0..LANES {
+            sum[lane] += a[lane] * b[lane];
+        }
+    }
+    (sum[0] + sum[1]) + (sum[2] + sum[3]) + tail
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::test_support::Rng;
+
+    #[test]
+    fn matches_an_svd_solution_on_random_tall_systems() {
+        let mut rng = Rng::new(5);
+        for (m, n, k) in [(1, 1, 1), (4, 2, 3), (24, 12, 12), (42, 21, 21), (10, 10, 2)] {
+            let a = rng.matrix(m, n);
+            let b = rng.matrix(m, k);
+            let (mut qr, mut x) = (a.clone(), b.clone());
+            solve_in_place(&mut qr, &mut x).unwrap();
+            let x = x.rows(0, n).into_owned();
+            // The residual is orthogonal to the range of A: Aᵀ(AX − B) = 0.
+            let normal = a.transpose() * (&a * &x - &b);
+            let scale = a.norm() * (a.norm() * x.norm() + b.norm());
+            assert!(normal.norm() <= 1e-14 * scale * m as f64, "({m}, {n}): {:e}", normal.norm() / scale);
+            let reference = a.clone().svd(true, true).solve(&b, 0.0).unwrap();
+            assert!((&x - &reference).norm() <= 1e-12 * reference.norm().max(1.0), "({m}, {n})");
+        }
+    }
+
+    #[test]
+    fn a_multiple_of_e1_needs_no_reflection_and_rank_deficiency_is_reported() {
+        let mut a = DMatrix::from_row_slice(3, 2, &[2.0, 1.0, 0.0, 1.0, 0.0, 0.0]);
+        let mut b = DMatrix::from_row_slice(3, 1, &[3.0, 1.0, 5.0]);
+        solve_in_place(&mut a, &mut b).unwrap();
+        assert!((b[(0, 0)] - 1.0).abs() < 1e-15 && (b[(1, 0)] - 1.0).abs() < 1e-15);
+        // Second column a multiple of the first: r_22 = 0 exactly.
+        let mut singular = DMatrix::from_row_slice(3, 2, &[1.0, 2.0, 0.0, 0.0, 0.0, 0.0]);
+        let mut b = DMatrix::from_row_slice(3, 1, &[1.0, 1.0, 1.0]);
+        assert!(solve_in_place(&mut singular, &mut b).is_none());
+    }
+}
