@@ -30,7 +30,7 @@
 
 use crate::accurate::{control_weight_split, residual_accurate};
 use crate::balance::balanced;
-use crate::dense::positive_definite;
+use crate::dense::{mul_into, positive_definite};
 use crate::error::RiccatiError;
 use crate::inverse::{invert_in_place, InverseWorkspace};
 use crate::least_squares;
@@ -184,24 +184,33 @@ fn solve(
         Err(e) => return Err(explain_failure(a, g, e)),
     };
     let mut x = x_scaled * alpha;
+    let mut eval = Evaluator::new(a, g, q);
     // Plain refinement unless the residual is already at the rounding level
     // (then only if X turns out not to be stabilising).
-    let at_rounding_level = normalised_residual(a, g, q, &x) <= f64::EPSILON;
-    let (mut refinement_steps, mut last_correction) =
-        if at_rounding_level { (0, 0.0) } else { refine(a, g, None, q, &mut x, options.max_refinement_steps, false)? };
-    let mut diagnostics = diagnose(a, g, q, &x, iterations, refinement_steps, Method::SignFunction)?;
+    let mut residual = eval.residual(a, g, q, &x);
+    let at_rounding_level = residual <= f64::EPSILON;
+    let (mut refinement_steps, mut last_correction) = if at_rounding_level {
+        (0, 0.0)
+    } else {
+        let steps = refine(a, g, None, q, &mut x, options.max_refinement_steps, false)?;
+        residual = eval.residual(a, g, q, &x);
+        steps
+    };
+    let mut diagnostics = eval.diagnose(a, g, &x, residual, iterations, refinement_steps)?;
     if at_rounding_level && diagnostics.closed_loop_abscissa >= 0.0 {
         (refinement_steps, last_correction) = refine(a, g, None, q, &mut x, options.max_refinement_steps, false)?;
-        diagnostics = diagnose(a, g, q, &x, iterations, refinement_steps, Method::SignFunction)?;
+        residual = eval.residual(a, g, q, &x);
+        diagnostics = eval.diagnose(a, g, &x, residual, iterations, refinement_steps)?;
     }
     // The double-double refinement costs several plain ones: only when the
     // plain one is (or may be) limited by rounding.
     if g_lo.is_some()
         || last_correction > 1e-13
-        || needs_accurate_refinement(a, g, q, &x, diagnostics.closed_loop_abscissa)
+        || needs_accurate_refinement(&eval, &x, diagnostics.closed_loop_abscissa)
     {
         refinement_steps += refine(a, g, g_lo, q, &mut x, options.max_refinement_steps, true)?.0;
-        diagnostics = diagnose(a, g, q, &x, iterations, refinement_steps, Method::SignFunction)?;
+        residual = eval.residual(a, g, q, &x);
+        diagnostics = eval.diagnose(a, g, &x, residual, iterations, refinement_steps)?;
     }
     if diagnostics.residual.is_nan() || diagnostics.residual > ACCEPTABLE_RESIDUAL {
         return Err(explain_failure(
@@ -215,7 +224,7 @@ fn solve(
     }
     // Stabilising in a numerically meaningful sense: the closed-loop abscissa
     // must be negative beyond the rounding level of the eigenvalues.
-    let rounding_level = 100.0 * f64::EPSILON * (a - g * &x).norm();
+    let rounding_level = 100.0 * f64::EPSILON * eval.closed.norm();
     if diagnostics.closed_loop_abscissa >= -rounding_level {
         return Err(explain_failure(
             a,
@@ -504,15 +513,10 @@ fn sign_step(z: &mut [f64], inverse: &[f64], c: f64) -> (f64, f64) {
 /// refinement's fixed point is off by about `L⁻¹(δRes)`, with
 /// `‖δRes‖ ≈ ε(‖Q‖ + 2‖A‖‖X‖ + ‖G‖‖X‖²)` and `‖L⁻¹‖ ≳ 1/(2|α|)` for the
 /// closed-loop abscissa α. Above 1e-11 relative the double-double residual is used.
-fn needs_accurate_refinement(
-    a: &DMatrix<f64>,
-    g: &DMatrix<f64>,
-    q: &DMatrix<f64>,
-    x: &DMatrix<f64>,
-    closed_loop_abscissa: f64,
-) -> bool {
+fn needs_accurate_refinement(eval: &Evaluator, x: &DMatrix<f64>, closed_loop_abscissa: f64) -> bool {
     let xn = x.norm();
-    let noise = f64::EPSILON * residual_scale(a.norm(), g.norm(), q.norm(), xn);
+    let (a_norm, g_norm, q_norm) = eval.norms;
+    let noise = f64::EPSILON * residual_scale(a_norm, g_norm, q_norm, xn);
     let estimate = noise / (2.0 * closed_loop_abscissa.abs() * xn);
     estimate.is_nan() || estimate > 1e-11
 }
@@ -577,30 +581,85 @@ fn refine(
     Ok((steps, last_correction))
 }
 
-fn diagnose(
-    a: &DMatrix<f64>,
-    g: &DMatrix<f64>,
-    q: &DMatrix<f64>,
-    x: &DMatrix<f64>,
-    iterations: usize,
-    refinement_steps: usize,
-    method: Method,
-) -> Result<Diagnostics, RiccatiError> {
-    let closed = a - g * x;
-    // Eigenvalues only (no Schur vectors). Very non-normal closed loops
-    // (CAREX 1.6) can stall the QR iteration; balancing leaves the
-    // eigenvalues unchanged.
-    let mut work = SchurWorkspace::new(closed.nrows());
-    let abscissa =
-        spectral_abscissa_of(&closed, &mut work).or_else(|_| spectral_abscissa_of(&balanced(&closed), &mut work))?;
-    Ok(Diagnostics {
-        residual: normalised_residual(a, g, q, x),
-        closed_loop_abscissa: abscissa,
-        abscissa_drift: 0.0,
-        iterations,
-        refinement_steps,
-        method,
-    })
+/// Evaluations of candidate solutions X in the direct solver: the data's
+/// norms (once), and scratch for the residual's products and the closed loop,
+/// reused from one X to the next.
+struct Evaluator {
+    /// ‖A‖_F, ‖G‖_F, ‖Q‖_F.
+    norms: (f64, f64, f64),
+    /// X A, then the residual.
+    xa: DMatrix<f64>,
+    /// X G.
+    xg: DMatrix<f64>,
+    /// A − G X of the last [`Evaluator::diagnose`].
+    closed: DMatrix<f64>,
+    schur: SchurWorkspace,
+}
+
+impl Evaluator {
+    fn new(a: &DMatrix<f64>, g: &DMatrix<f64>, q: &DMatrix<f64>) -> Self {
+        let n = a.nrows();
+        Self {
+            norms: (a.norm(), g.norm(), q.norm()),
+            xa: DMatrix::zeros(n, n),
+            xg: DMatrix::zeros(n, n),
+            closed: DMatrix::zeros(n, n),
+            schur: SchurWorkspace::new(n),
+        }
+    }
+
+    /// The CAREX normalised residual of X (as [`normalised_residual`]).
+    fn residual(&mut self, a: &DMatrix<f64>, g: &DMatrix<f64>, q: &DMatrix<f64>, x: &DMatrix<f64>) -> f64 {
+        mul_into(&mut self.xa, 1.0, x, a, 0.0);
+        mul_into(&mut self.xg, 1.0, x, g, 0.0);
+        let res = &mut self.closed; // scratch until the next diagnose
+        res.copy_from(q);
+        mul_into(res, -1.0, &self.xg, x, 1.0);
+        let n = a.nrows();
+        let mut sum = 0.0;
+        for j in 0..n {
+            for i in 0..n {
+                // (Res + Resᵀ)/2 entry by entry, Res = XA + (XA)ᵀ − XGX + Q.
+                let value = self.xa[(i, j)] + self.xa[(j, i)] + 0.5 * (res[(i, j)] + res[(j, i)]);
+                sum += value * value;
+            }
+        }
+        let (a_norm, g_norm, q_norm) = self.norms;
+        let scale = residual_scale(a_norm, g_norm, q_norm, x.norm());
+        if scale == 0.0 {
+            sum.sqrt()
+        } else {
+            sum.sqrt() / scale
+        }
+    }
+
+    /// Diagnostics of X with its residual already computed: the closed loop
+    /// A − GX (kept in `self.closed`) and its spectral abscissa.
+    fn diagnose(
+        &mut self,
+        a: &DMatrix<f64>,
+        g: &DMatrix<f64>,
+        x: &DMatrix<f64>,
+        residual: f64,
+        iterations: usize,
+        refinement_steps: usize,
+    ) -> Result<Diagnostics, RiccatiError> {
+        self.closed.copy_from(a);
+        mul_into(&mut self.closed, -1.0, g, x, 1.0);
+        // Eigenvalues only (no Schur vectors). Very non-normal closed loops
+        // (CAREX 1.6) can stall the QR iteration; balancing leaves the
+        // eigenvalues unchanged.
+        let abscissa = spectral_abscissa_of(&self.closed, &mut self.schur)
+            .or_else(|_| spectral_abscissa_of(&balanced(&self.closed), &mut self.schur))?;
+        Ok(Diagnostics {
+            residual,
+            closed_loop_abscissa: abscissa,
+            abscissa_drift: 0.0,
+            iterations,
+            refinement_steps,
+            method: Method::SignFunction,
+        })
+    }
 }
 
 /// Prefer "not stabilisable" when that is the cause of a failure.
