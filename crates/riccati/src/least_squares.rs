@@ -12,13 +12,31 @@ use nalgebra::DMatrix;
 /// Overwrite the leading `n` rows of `b` with the least-squares solution of
 /// `a x = b` (a: m × n, m ≥ n; b: m × k); `a` is destroyed. `None` if R has
 /// a zero on its diagonal (A rank-deficient to working precision).
+///
+/// Compiled for AVX2 when the CPU has it: the same operations in the same
+/// order, so the same bits.
 pub(crate) fn solve_in_place(a: &mut DMatrix<f64>, b: &mut DMatrix<f64>) -> Option<()> {
     let (m, n) = a.shape();
     assert!(m >= n && b.nrows() == m, "least squares: A must be tall and B conform to it");
     if m == 0 {
         return Some(());
     }
-    let (a, b) = (a.as_mut_slice(), b.as_mut_slice());
+    #[cfg(target_arch = "x86_64")]
+    if std::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU supports AVX2 (checked just above).
+        return unsafe { solve_avx2(a.as_mut_slice(), b.as_mut_slice(), m, n) };
+    }
+    solve_portable(a.as_mut_slice(), b.as_mut_slice(), m, n)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn solve_avx2(a: &mut [f64], b: &mut [f64], m: usize, n: usize) -> Option<()> {
+    solve_portable(a, b, m, n)
+}
+
+#[inline(always)]
+fn solve_portable(a: &mut [f64], b: &mut [f64], m: usize, n: usize) -> Option<()> {
     for j in 0..n {
         let (done, rest) = a.split_at_mut((j + 1) * m);
         let column = &mut done[j * m..];
@@ -48,6 +66,7 @@ pub(crate) fn solve_in_place(a: &mut DMatrix<f64>, b: &mut DMatrix<f64>) -> Opti
 
 /// Turn `x` into `[β; v₂…]` with `(I − τ v vᵀ) x = β e₁` (v₁ = 1 implied) and
 /// return τ; `None` when x is already a multiple of e₁ (no reflection).
+#[inline(always)]
 fn reflector(x: &mut [f64]) -> Option<f64> {
     let (alpha, tail) = x.split_first_mut().expect("a non-empty column");
     let tail_norm = dot(tail, tail).sqrt();
@@ -65,6 +84,7 @@ fn reflector(x: &mut [f64]) -> Option<f64> {
 }
 
 /// `c ← (I − τ v vᵀ) c` with `v = [1; v[1..]]`.
+#[inline(always)]
 fn reflect(v: &[f64], tau: f64, c: &mut [f64]) {
     let w = c[0] + dot(&v[1..], &c[1..]);
     let tw = tau * w;
@@ -76,6 +96,7 @@ fn reflect(v: &[f64], tau: f64, c: &mut [f64]) {
 
 /// xᵀy summed in four lanes: independent chains that vectorise, where one
 /// running sum would wait on every addition.
+#[inline(always)]
 fn dot(x: &[f64], y: &[f64]) -> f64 {
     const LANES: usize = 4;
     let mut sum = [0.0; LANES];
