@@ -2,12 +2,20 @@
 //! general-purpose GEMM spends more on packing and allocating than on
 //! arithmetic.
 //!
-//! Each kernel is compiled twice, portable and for AVX2, and chosen at run
-//! time. Both perform the same IEEE operations in the same order (no fused
-//! multiply-add, no reassociation), so results are bit for bit the same on
-//! every x86-64 machine: only the vector width changes.
+//! The product is compiled twice, portable and for AVX2 + FMA, and chosen at
+//! run time. Its sums are fused multiply-adds in a fixed order (the portable
+//! build uses `f64::mul_add`, exact in software where the CPU has no FMA), so
+//! results are bit for bit the same on every machine.
 
 use nalgebra::DMatrix;
+
+/// Rows per register block of the product.
+const ROWS: usize = 8;
+
+/// Columns of C per register block of the product: independent accumulator
+/// chains, so the additions' latency is hidden (one column alone waits on
+/// every fused multiply-add).
+const COLS: usize = 4;
 
 /// `C ← α A B + β C` (all n×n or conforming, column-major). No allocation.
 /// β = 0 overwrites C (its old contents are ignored, even NaN).
@@ -15,64 +23,89 @@ pub(crate) fn mul_into(c: &mut DMatrix<f64>, alpha: f64, a: &DMatrix<f64>, b: &D
     let (m, k, n) = (a.nrows(), a.ncols(), b.ncols());
     assert!(b.nrows() == k && c.nrows() == m && c.ncols() == n, "mul_into: shapes do not conform");
     #[cfg(target_arch = "x86_64")]
-    if std::is_x86_feature_detected!("avx2") {
-        // SAFETY: the CPU supports AVX2 (checked just above).
+    if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
+        // SAFETY: the CPU supports AVX2 and FMA (checked just above).
         return unsafe { mul_avx2(c.as_mut_slice(), alpha, a.as_slice(), b.as_slice(), beta, m, k) };
     }
     mul_portable(c.as_mut_slice(), alpha, a.as_slice(), b.as_slice(), beta, m, k);
 }
 
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
+#[target_feature(enable = "avx2,fma")]
 fn mul_avx2(c: &mut [f64], alpha: f64, a: &[f64], b: &[f64], beta: f64, m: usize, k: usize) {
     mul_portable(c, alpha, a, b, beta, m, k);
 }
 
-/// Column j of C is `β c_j + α Σ_p b_pj a_p`, accumulated over p in
-/// registers for blocks of [`ROWS`] rows (then the remaining rows).
+/// Column j of C is `β c_j + α Σ_p b_pj a_p`, the sum over p accumulated in
+/// registers for blocks of [`ROWS`] rows × [`COLS`] columns (then smaller
+/// blocks for the remaining rows and columns).
 #[inline(always)]
 fn mul_portable(c: &mut [f64], alpha: f64, a: &[f64], b: &[f64], beta: f64, m: usize, k: usize) {
-    const ROWS: usize = 8;
     if m == 0 {
         return;
     }
-    let finish = |x: &mut f64, acc: f64| *x = if beta == 0.0 { alpha * acc } else { beta * *x + alpha * acc };
-    for (c_col, b_col) in c.chunks_exact_mut(m).zip(b.chunks_exact(k.max(1))) {
-        let mut lo = 0;
-        while lo + ROWS <= m {
-            block::<ROWS>(c_col, a, b_col, m, lo, &finish);
-            lo += ROWS;
+    let n = c.len() / m;
+    let mut j = 0;
+    while j < n {
+        match n - j {
+            1 => rows::<1>(c, alpha, a, b, beta, m, k, j),
+            2 => rows::<2>(c, alpha, a, b, beta, m, k, j),
+            3 => rows::<3>(c, alpha, a, b, beta, m, k, j),
+            _ => rows::<COLS>(c, alpha, a, b, beta, m, k, j),
         }
-        if lo + 4 <= m {
-            block::<4>(c_col, a, b_col, m, lo, &finish);
-            lo += 4;
-        }
-        while lo < m {
-            block::<1>(c_col, a, b_col, m, lo, &finish);
-            lo += 1;
-        }
+        j += COLS.min(n - j);
     }
 }
 
-/// Rows `lo..lo + R` of one column of C, the accumulator in registers.
+/// Columns `j0..j0 + NC` of C, row block by row block.
 #[inline(always)]
-fn block<const R: usize>(
-    c_col: &mut [f64],
+#[allow(clippy::too_many_arguments)]
+fn rows<const NC: usize>(c: &mut [f64], alpha: f64, a: &[f64], b: &[f64], beta: f64, m: usize, k: usize, j0: usize) {
+    let mut lo = 0;
+    while lo + ROWS <= m {
+        block::<ROWS, NC>(c, alpha, a, b, beta, m, k, j0, lo);
+        lo += ROWS;
+    }
+    if lo + 4 <= m {
+        block::<4, NC>(c, alpha, a, b, beta, m, k, j0, lo);
+        lo += 4;
+    }
+    while lo < m {
+        block::<1, NC>(c, alpha, a, b, beta, m, k, j0, lo);
+        lo += 1;
+    }
+}
+
+/// Rows `lo..lo + R` of columns `j0..j0 + NC` of C, the accumulators in
+/// registers.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn block<const R: usize, const NC: usize>(
+    c: &mut [f64],
+    alpha: f64,
     a: &[f64],
-    b_col: &[f64],
+    b: &[f64],
+    beta: f64,
     m: usize,
+    k: usize,
+    j0: usize,
     lo: usize,
-    finish: &impl Fn(&mut f64, f64),
 ) {
-    let mut acc = [0.0; R];
-    for (a_col, &b_pj) in a.chunks_exact(m).zip(b_col) {
+    let mut acc = [[0.0; R]; NC];
+    for (p, a_col) in a.chunks_exact(m).enumerate().take(k) {
         let a_blk: &[f64; R] = a_col[lo..lo + R].try_into().expect("a full block");
-        for (s, &y) in acc.iter_mut().zip(a_blk) {
-            *s += y * b_pj;
+        for (col, acc) in acc.iter_mut().enumerate() {
+            let b_pj = b[(j0 + col) * k + p];
+            for (s, &y) in acc.iter_mut().zip(a_blk) {
+                *s = y.mul_add(b_pj, *s);
+            }
         }
     }
-    for (x, s) in c_col[lo..lo + R].iter_mut().zip(acc) {
-        finish(x, s);
+    for (col, acc) in acc.iter().enumerate() {
+        let c_col = &mut c[(j0 + col) * m + lo..(j0 + col) * m + lo + R];
+        for (x, &s) in c_col.iter_mut().zip(acc) {
+            *x = if beta == 0.0 { alpha * s } else { beta.mul_add(*x, alpha * s) };
+        }
     }
 }
 
