@@ -34,10 +34,8 @@
 
 use nalgebra::DMatrix;
 
-/// A Kronecker system of order ≤ 4, row-major: `m[row][col]`.
-type Small = [[f64; 4]; 4];
-
 use crate::error::RiccatiError;
+use crate::quasi_triangular::{solve_general, solve_symmetric, Prepared};
 use crate::schur::{check_quasi_triangular, RealSchur};
 
 /// Relative threshold for the singularity test
@@ -54,6 +52,8 @@ pub struct LyapunovWorkspace {
     tmp: DMatrix<f64>,
     /// `Uᵀ`.
     ut: DMatrix<f64>,
+    /// What the symmetric triangular solve needs of `T`.
+    prepared: Prepared,
     blocks: Vec<(usize, usize)>,
     eigenvalues: Vec<(f64, f64)>,
 }
@@ -66,6 +66,7 @@ impl LyapunovWorkspace {
             c: DMatrix::zeros(n, n),
             tmp: DMatrix::zeros(n, n),
             ut: DMatrix::zeros(n, n),
+            prepared: Prepared::default(),
             blocks: Vec::with_capacity(n),
             eigenvalues: Vec::with_capacity(n),
         }
@@ -126,7 +127,12 @@ pub fn solve_lyapunov_with_schur(
     }
     let symmetric = is_numerically_symmetric(q);
     transform_rhs(&schur.q, q, work, symmetric);
-    if solve_quasi_triangular(&schur.t, &work.blocks, &mut work.c, symmetric).is_err() {
+    let solved = if symmetric {
+        work.prepared.prepare(&schur.t, &work.blocks).map(|()| solve_symmetric(&schur.t, &work.prepared, &mut work.c))
+    } else {
+        solve_general(&schur.t, &work.blocks, &mut work.c)
+    };
+    if solved.is_err() {
         return Err(singular(&work.eigenvalues, i, j));
     }
     // X = U Y Uᵀ.
@@ -254,170 +260,6 @@ pub(crate) fn symmetrize(m: &mut DMatrix<f64>) {
             m[(j, i)] = v;
         }
     }
-}
-
-/// A diagonal block of `T`: first row and size.
-#[derive(Debug, Clone, Copy)]
-struct Block {
-    start: usize,
-    size: usize,
-}
-
-/// Solves `TᵀY + YT = C` in place (`y` holds `C` on entry, `Y` on exit) for `T`
-/// upper quasi-triangular with the given blocks. On the symmetric path only the
-/// blocks `k ≥ l` are solved, reading the lower triangle of `C`, and mirrored.
-/// Fails if an elimination pivot is zero.
-pub(crate) fn solve_quasi_triangular(
-    t: &DMatrix<f64>,
-    blocks: &[(usize, usize)],
-    y: &mut DMatrix<f64>,
-    symmetric: bool,
-) -> Result<(), ()> {
-    let n = t.nrows();
-    let ts = t.as_slice();
-    let ys = y.as_mut_slice();
-    for (li, &(start, size)) in blocks.iter().enumerate() {
-        let l = Block { start, size };
-        let first = if symmetric { li } else { 0 };
-        for &(start, size) in &blocks[first..] {
-            let k = Block { start, size };
-            if k.size == 1 && l.size == 1 {
-                // Scalar block: (t_kk + t_ll) y_kl = r_kl.
-                let (row, col) = (k.start, l.start);
-                let r = entry_rhs(ts, ys, n, row, col, k, l, symmetric);
-                let d = ts[row + row * n] + ts[col + col * n];
-                if d == 0.0 || !d.is_finite() {
-                    return Err(());
-                }
-                ys[row + col * n] = r / d;
-                if symmetric {
-                    ys[col + row * n] = r / d;
-                }
-                continue;
-            }
-            let mut x = block_rhs(ts, ys, n, k, l, symmetric);
-            let mut m = block_matrix(ts, n, k, l);
-            if !gauss_solve(&mut m, &mut x, k.size * l.size) {
-                return Err(());
-            }
-            store_block(ys, n, k, l, &x, symmetric);
-        }
-    }
-    Ok(())
-}
-
-/// `R_kl = C_kl − Σ_{i<k} T_ikᵀ Y_il − Σ_{j<l} Y_kj T_jl`, as `vec R_kl`
-/// (column-major, index `a + p·b`). On the symmetric path `Y_kj` (`j < l ≤ k`)
-/// is read as `Y_jkᵀ`, a contiguous column.
-fn block_rhs(t: &[f64], y: &[f64], n: usize, k: Block, l: Block, symmetric: bool) -> [f64; 4] {
-    let mut r = [0.0; 4];
-    for b in 0..l.size {
-        for a in 0..k.size {
-            r[a + k.size * b] = entry_rhs(t, y, n, k.start + a, l.start + b, k, l, symmetric);
-        }
-    }
-    r
-}
-
-/// Entry `(row, col)` of `R_kl` (row in block k, col in block l).
-#[allow(clippy::too_many_arguments)]
-#[inline(always)]
-fn entry_rhs(t: &[f64], y: &[f64], n: usize, row: usize, col: usize, k: Block, l: Block, symmetric: bool) -> f64 {
-    let t_above_l = &t[col * n..col * n + l.start];
-    let s1 = dot(&t[row * n..row * n + k.start], &y[col * n..col * n + k.start]);
-    let s2 = if symmetric {
-        dot(&y[row * n..row * n + l.start], t_above_l)
-    } else {
-        t_above_l.iter().enumerate().map(|(j, tj)| y[row + j * n] * tj).sum()
-    };
-    y[row + col * n] - s1 - s2
-}
-
-/// Kronecker matrix `I_q ⊗ T_kkᵀ + T_llᵀ ⊗ I_p` of the block equation
-/// `T_kkᵀ Y + Y T_ll = R` (`Y` p×q, `vec` column-major).
-fn block_matrix(t: &[f64], n: usize, k: Block, l: Block) -> Small {
-    let (p, q) = (k.size, l.size);
-    let at = |i: usize, j: usize| t[i + j * n];
-    let mut m = [[0.0; 4]; 4];
-    for b in 0..q {
-        for a in 0..p {
-            let row = a + p * b;
-            // (T_kkᵀ Y)(a, b) = Σ_a2 T_kk(a2, a) Y(a2, b)
-            for a2 in 0..p {
-                m[row][a2 + p * b] += at(k.start + a2, k.start + a);
-            }
-            // (Y T_ll)(a, b) = Σ_b2 Y(a, b2) T_ll(b2, b)
-            for b2 in 0..q {
-                m[row][a + p * b2] += at(l.start + b2, l.start + b);
-            }
-        }
-    }
-    m
-}
-
-/// Writes `vec Y_kl` into `y`; on the symmetric path also `Y_lk = Y_klᵀ`, and a
-/// 2×2 diagonal block is made exactly symmetric.
-fn store_block(y: &mut [f64], n: usize, k: Block, l: Block, x: &[f64; 4], symmetric: bool) {
-    let mut x = *x;
-    if symmetric && k.start == l.start && k.size == 2 {
-        let off = 0.5 * (x[1] + x[2]);
-        x[1] = off;
-        x[2] = off;
-    }
-    for b in 0..l.size {
-        for a in 0..k.size {
-            let v = x[a + k.size * b];
-            let (row, col) = (k.start + a, l.start + b);
-            y[row + col * n] = v;
-            if symmetric {
-                y[col + row * n] = v;
-            }
-        }
-    }
-}
-
-fn dot(x: &[f64], y: &[f64]) -> f64 {
-    x.iter().zip(y).map(|(a, b)| a * b).sum()
-}
-
-/// Solves the leading `d×d` system `m x = r` in place (`r` becomes `x`) by
-/// Gaussian elimination with partial pivoting (Golub & Van Loan Alg. 3.4.1).
-/// Returns `false` on a zero or non-finite pivot.
-fn gauss_solve(m: &mut Small, r: &mut [f64; 4], d: usize) -> bool {
-    for col in 0..d {
-        let mut piv = col;
-        for row in col + 1..d {
-            if m[row][col].abs() > m[piv][col].abs() {
-                piv = row;
-            }
-        }
-        let pivot = m[piv][col];
-        if pivot == 0.0 || !pivot.is_finite() {
-            return false;
-        }
-        if piv != col {
-            m.swap(piv, col);
-            r.swap(piv, col);
-        }
-        for row in col + 1..d {
-            let f = m[row][col] / pivot;
-            if f != 0.0 {
-                let pivot_row = m[col];
-                for (x, p) in m[row][col + 1..d].iter_mut().zip(&pivot_row[col + 1..d]) {
-                    *x -= f * p;
-                }
-                r[row] -= f * r[col];
-            }
-        }
-    }
-    for row in (0..d).rev() {
-        let mut s = r[row];
-        for c in row + 1..d {
-            s -= m[row][c] * r[c];
-        }
-        r[row] = s / m[row][row];
-    }
-    true
 }
 
 #[cfg(test)]

@@ -44,7 +44,8 @@
 use crate::care::{check_square_inputs, residual_scale, solve_care_g, CareSolution, Diagnostics, Method};
 use crate::dense::{mul_into, positive_definite};
 use crate::error::RiccatiError;
-use crate::lyapunov::{solve_quasi_triangular, symmetrize};
+use crate::lyapunov::symmetrize;
+use crate::quasi_triangular::{solve_symmetric, Prepared};
 use crate::schur::{RealSchur, SchurWorkspace};
 use nalgebra::DMatrix;
 
@@ -113,6 +114,8 @@ pub struct WarmCare {
     has_reference: bool,
     /// Uᵀ.
     reference_ut: DMatrix<f64>,
+    /// What the triangular solves need of T.
+    prepared: Prepared,
     /// Diagonal blocks of T.
     blocks: Vec<(usize, usize)>,
     schur_work: SchurWorkspace,
@@ -145,6 +148,7 @@ impl WarmCare {
             reference: RealSchur { q: z(), t: z() },
             has_reference: false,
             reference_ut: z(),
+            prepared: Prepared::default(),
             blocks: Vec::with_capacity(n),
             schur_work: SchurWorkspace::new(n),
             at: z(),
@@ -262,7 +266,7 @@ impl WarmCare {
             // TᵀN + NT = −R̃.
             self.step.copy_from(&self.res);
             self.step.neg_mut();
-            solve_quasi_triangular(&self.reference.t, &self.blocks, &mut self.step, true).ok()?;
+            solve_symmetric(&self.reference.t, &self.prepared, &mut self.step);
             let t = if fresh && options.line_search {
                 mul_into(&mut self.tmp, 1.0, &self.step, &self.gt, 0.0);
                 mul_into(&mut self.tmp2, 1.0, &self.tmp, &self.step, 0.0);
@@ -335,7 +339,8 @@ impl WarmCare {
         RealSchur::compute_into(&self.tmp, &mut self.reference, &mut self.schur_work).ok()?;
         self.reference.q.transpose_to(&mut self.reference_ut);
         self.reference.blocks_into(&mut self.blocks);
-        self.has_reference = self.reference.spectral_abscissa() < 0.0;
+        self.has_reference =
+            self.reference.spectral_abscissa() < 0.0 && self.prepared.prepare(&self.reference.t, &self.blocks).is_ok();
         self.has_reference.then_some(())
     }
 
