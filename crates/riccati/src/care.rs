@@ -17,7 +17,7 @@
 //!    `c = |det Z|^(1/2n)` while far from convergence.
 //! 3. The stable invariant subspace is the null space of `W + I`, W = sign(H),
 //!    so `[W12; W22 + I] X = −[W11 + I; W21]`, solved by least squares
-//!    (Householder QR, [`crate::least_squares`]).
+//!    (Householder QR, module `least_squares`).
 //! 4. Newton refinement: `(A − GX)ᵀΔ + Δ(A − GX) = −Res(X)`, X ← X + Δ, while
 //!    the residual decreases (Kleinman 1968; the Lyapunov equations by
 //!    Bartels–Stewart, [`crate::lyapunov`]).

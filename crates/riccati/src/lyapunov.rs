@@ -6,22 +6,15 @@
 //!
 //! With the real Schur form `A = U T Uᵀ` ([`RealSchur`]) and `Y = UᵀXU`,
 //! `C = UᵀQU`, the equation becomes `TᵀY + YT = −C` with `T` upper
-//! quasi-triangular. Partitioned conformally with the diagonal blocks of `T`
-//! (sizes 1 or 2), block `(k, l)` satisfies
-//!
-//! `T_kkᵀ Y_kl + Y_kl T_ll = −C_kl − Σ_{i<k} T_ikᵀ Y_il − Σ_{j<l} Y_kj T_jl`,
-//!
-//! a Sylvester system of order `p·q ≤ 4` (`p`, `q` the block sizes), solved in
-//! its Kronecker form `(I_q ⊗ T_kkᵀ + T_llᵀ ⊗ I_p) vec Y_kl = vec R_kl` by
-//! Gaussian elimination with partial pivoting on stack-allocated
-//! 4×4 arrays. Blocks are computed column by column, top to bottom.
+//! quasi-triangular, solved block by block (module `quasi_triangular`:
+//! Sylvester systems of order ≤ 4 for the diagonal blocks of `T`).
 //!
 //! **Symmetry.** When `Q` is symmetric (up to `8·n·u·max|q_ij|`, see
 //! [`is_numerically_symmetric`]) so is `Y`, and only the blocks `k ≥ l` are
-//! solved (each mirrored to `(l, k)` as soon as it is known): about half the
-//! triangular-solve work, and `X` comes out exactly symmetric, which
-//! Newton–Kleinman needs. Dropping the skew part of such a `Q` is a backward
-//! perturbation of that size. Otherwise all blocks are solved.
+//! solved, column by column: about half the triangular-solve work, and `X`
+//! comes out exactly symmetric, which Newton–Kleinman needs. Dropping the
+//! skew part of such a `Q` is a backward perturbation of that size.
+//! Otherwise all blocks are solved.
 //!
 //! **Singularity.** The equation is singular iff `λ_i + λ_j = 0` for two
 //! eigenvalues of `A` (Golub & Van Loan Thm. 7.6.2 with `B = A`, `Aᵀ`). It is
