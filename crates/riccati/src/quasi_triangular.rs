@@ -88,10 +88,27 @@ impl Prepared {
 
 /// Solves `TᵀY + YT = C` in place for symmetric C (`y` holds C on entry,
 /// its lower triangle is read; Y, symmetric, on exit), with T
-/// [`Prepared`].
+/// [`Prepared`]. Compiled for AVX2 when the CPU has it (the same operations,
+/// the same bits).
 pub(crate) fn solve_symmetric(t: &DMatrix<f64>, prepared: &Prepared, y: &mut DMatrix<f64>) {
     let n = t.nrows();
-    let (ts, tts, ys) = (t.as_slice(), prepared.tt.as_slice(), y.as_mut_slice());
+    #[cfg(target_arch = "x86_64")]
+    if std::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU supports AVX2 (checked just above).
+        return unsafe { symmetric_avx2(n, t.as_slice(), prepared, y.as_mut_slice()) };
+    }
+    symmetric_portable(n, t.as_slice(), prepared, y.as_mut_slice());
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn symmetric_avx2(n: usize, ts: &[f64], prepared: &Prepared, ys: &mut [f64]) {
+    symmetric_portable(n, ts, prepared, ys);
+}
+
+#[inline(always)]
+fn symmetric_portable(n: usize, ts: &[f64], prepared: &Prepared, ys: &mut [f64]) {
+    let tts = prepared.tt.as_slice();
     let mut inverses = prepared.inverses.iter();
     let blocks = &prepared.blocks;
     for (li, &(ls, q)) in blocks.iter().enumerate() {
@@ -303,6 +320,28 @@ mod tests {
                 let residual = t.transpose() * &symmetric + &symmetric * t - &c;
                 assert!(residual.norm() <= 1e-13 * (t.norm() * scale + c.norm()), "n = {n}");
             }
+        }
+    }
+
+    #[test]
+    #[cfg(target_arch = "x86_64")]
+    fn avx2_build_is_bitwise_identical() {
+        if !std::is_x86_feature_detected!("avx2") {
+            return;
+        }
+        let mut rng = Rng::new(67);
+        for n in [3, 12, 21] {
+            let a = rng.matrix(n, n) - DMatrix::identity(n, n) * 3.0;
+            let schur = RealSchur::new(&a).unwrap();
+            let mut prepared = Prepared::default();
+            prepared.prepare(&schur.t, &schur.blocks()).unwrap();
+            let c = rng.matrix(n, n);
+            let c = &c + c.transpose();
+            let (mut x, mut y) = (c.clone(), c.clone());
+            symmetric_portable(n, schur.t.as_slice(), &prepared, x.as_mut_slice());
+            // SAFETY: AVX2 checked above.
+            unsafe { symmetric_avx2(n, schur.t.as_slice(), &prepared, y.as_mut_slice()) };
+            assert!(x.iter().zip(y.iter()).all(|(p, q)| p.to_bits() == q.to_bits()), "n = {n}");
         }
     }
 
