@@ -231,13 +231,10 @@ impl WarmCare {
             // G̃X̃ and R(X̃) = Q̃ + X̃Ã + ÃᵀX̃ − X̃G̃X̃.
             mul_into(&mut self.gx, 1.0, &self.gt, &self.xt, 0.0);
             mul_into(&mut self.tmp, 1.0, &self.xt, &self.at, 0.0);
-            self.res.copy_from(&self.qt);
-            self.res += &self.tmp;
-            add_transpose(&mut self.res, &self.tmp);
-            mul_into(&mut self.res, -1.0, &self.xt, &self.gx, 1.0);
-            symmetrize(&mut self.res);
+            mul_into(&mut self.tmp2, 1.0, &self.xt, &self.gx, 0.0);
+            let residual_norm = assemble_residual(&mut self.res, &self.qt, &self.tmp, &self.tmp2);
             let x_norm = self.xt.norm();
-            let residual = self.res.norm() / residual_scale(a_norm, g_norm, q_norm, x_norm).max(f64::MIN_POSITIVE);
+            let residual = residual_norm / residual_scale(a_norm, g_norm, q_norm, x_norm).max(f64::MIN_POSITIVE);
             if !residual.is_finite() {
                 return None;
             }
@@ -360,6 +357,24 @@ impl WarmCare {
             }
         }
     }
+}
+
+/// `R = Q + P + Pᵀ − (S + Sᵀ)/2` (symmetric by construction) for P = X̃Ã,
+/// S = X̃G̃X̃, in one pass over the lower triangle; returns ‖R‖_F.
+fn assemble_residual(r: &mut DMatrix<f64>, q: &DMatrix<f64>, p: &DMatrix<f64>, s: &DMatrix<f64>) -> f64 {
+    let n = r.nrows();
+    let (rs, qs, ps, ss) = (r.as_mut_slice(), q.as_slice(), p.as_slice(), s.as_slice());
+    let mut sum = 0.0;
+    for j in 0..n {
+        for i in j..n {
+            let (lower, upper) = (i + j * n, j + i * n);
+            let value = qs[lower] + (ps[lower] + ps[upper]) - 0.5 * (ss[lower] + ss[upper]);
+            rs[lower] = value;
+            rs[upper] = value;
+            sum += if i == j { value * value } else { 2.0 * value * value };
+        }
+    }
+    sum.sqrt()
 }
 
 /// `m ← m + tᵀ`.
