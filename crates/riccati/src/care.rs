@@ -30,7 +30,7 @@
 
 use crate::accurate::{control_weight_split, residual_accurate};
 use crate::balance::balanced;
-use crate::dense::{mul_into, positive_definite};
+use crate::dense::{frobenius, mul_into, positive_definite};
 use crate::error::RiccatiError;
 use crate::inverse::{invert_in_place, InverseWorkspace};
 use crate::least_squares;
@@ -175,7 +175,7 @@ fn solve(
             },
         });
     }
-    let (g_norm, q_norm) = (g.norm(), q.norm());
+    let (g_norm, q_norm) = (frobenius(g), frobenius(q));
     let alpha = if g_norm > 0.0 && q_norm > 0.0 { (q_norm / g_norm).sqrt() } else { 1.0 };
     let g_scaled = g * alpha;
     let q_scaled = q / alpha;
@@ -224,7 +224,7 @@ fn solve(
     }
     // Stabilising in a numerically meaningful sense: the closed-loop abscissa
     // must be negative beyond the rounding level of the eigenvalues.
-    let rounding_level = 100.0 * f64::EPSILON * eval.closed.norm();
+    let rounding_level = 100.0 * f64::EPSILON * frobenius(&eval.closed);
     if diagnostics.closed_loop_abscissa >= -rounding_level {
         return Err(explain_failure(
             a,
@@ -363,7 +363,7 @@ pub(crate) fn check_square_inputs(
 /// only to report a failure.
 fn check_semidefinite(name: &'static str, m: &DMatrix<f64>, scratch: &mut DMatrix<f64>) -> Result<(), RiccatiError> {
     let n = m.nrows();
-    let shift = 1e-12 * (n as f64) * m.norm();
+    let shift = 1e-12 * (n as f64) * frobenius(m);
     if shift == 0.0 {
         return Ok(()); // the zero matrix
     }
@@ -378,7 +378,7 @@ fn check_semidefinite(name: &'static str, m: &DMatrix<f64>, scratch: &mut DMatri
 }
 
 fn finite(name: &'static str, m: &DMatrix<f64>) -> Result<(), RiccatiError> {
-    if m.iter().all(|x| x.is_finite()) {
+    if m.as_slice().iter().all(|x| x.is_finite()) {
         Ok(())
     } else {
         Err(RiccatiError::NonFinite(name))
@@ -387,14 +387,15 @@ fn finite(name: &'static str, m: &DMatrix<f64>) -> Result<(), RiccatiError> {
 
 fn is_symmetric(m: &DMatrix<f64>) -> bool {
     let n = m.nrows();
+    let s = m.as_slice();
     let mut skew = 0.0;
     for j in 0..n {
         for i in j + 1..n {
-            let d = m[(i, j)] - m[(j, i)];
+            let d = s[i + j * n] - s[j + i * n];
             skew += 2.0 * d * d;
         }
     }
-    skew.sqrt() <= 1e-12 * m.norm().max(f64::MIN_POSITIVE) * (n.max(1) as f64)
+    skew.sqrt() <= 1e-12 * frobenius(m).max(f64::MIN_POSITIVE) * (n.max(1) as f64)
 }
 
 /// The Hamiltonian `[A, −G; −Q, −Aᵀ]`.
@@ -514,7 +515,7 @@ fn sign_step(z: &mut [f64], inverse: &[f64], c: f64) -> (f64, f64) {
 /// `‖δRes‖ ≈ ε(‖Q‖ + 2‖A‖‖X‖ + ‖G‖‖X‖²)` and `‖L⁻¹‖ ≳ 1/(2|α|)` for the
 /// closed-loop abscissa α. Above 1e-11 relative the double-double residual is used.
 fn needs_accurate_refinement(eval: &Evaluator, x: &DMatrix<f64>, closed_loop_abscissa: f64) -> bool {
-    let xn = x.norm();
+    let xn = frobenius(x);
     let (a_norm, g_norm, q_norm) = eval.norms;
     let noise = f64::EPSILON * residual_scale(a_norm, g_norm, q_norm, xn);
     let estimate = noise / (2.0 * closed_loop_abscissa.abs() * xn);
@@ -600,7 +601,7 @@ impl Evaluator {
     fn new(a: &DMatrix<f64>, g: &DMatrix<f64>, q: &DMatrix<f64>) -> Self {
         let n = a.nrows();
         Self {
-            norms: (a.norm(), g.norm(), q.norm()),
+            norms: (frobenius(a), frobenius(g), frobenius(q)),
             xa: DMatrix::zeros(n, n),
             xg: DMatrix::zeros(n, n),
             closed: DMatrix::zeros(n, n),
@@ -625,7 +626,7 @@ impl Evaluator {
             }
         }
         let (a_norm, g_norm, q_norm) = self.norms;
-        let scale = residual_scale(a_norm, g_norm, q_norm, x.norm());
+        let scale = residual_scale(a_norm, g_norm, q_norm, frobenius(x));
         if scale == 0.0 {
             sum.sqrt()
         } else {

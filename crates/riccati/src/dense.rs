@@ -109,6 +109,20 @@ fn block<const R: usize, const NC: usize>(
     }
 }
 
+/// ‖m‖_F over the contiguous storage, the sum of squares in four lanes
+/// (nalgebra's `norm` walks a strided iterator one entry at a time).
+pub(crate) fn frobenius(m: &DMatrix<f64>) -> f64 {
+    let mut lanes = [0.0; 4];
+    let chunks = m.as_slice().chunks_exact(4);
+    let tail: f64 = chunks.remainder().iter().map(|x| x * x).sum();
+    for c in chunks {
+        for (s, x) in lanes.iter_mut().zip(c) {
+            *s += x * x;
+        }
+    }
+    ((lanes[0] + lanes[1]) + (lanes[2] + lanes[3]) + tail).sqrt()
+}
+
 /// Whether the symmetric `m − shift·I` is positive definite: Cholesky
 /// (Golub & Van Loan Alg. 4.2.1) in the scratch `work`, which is overwritten.
 pub(crate) fn positive_definite(work: &mut DMatrix<f64>, m: &DMatrix<f64>, shift: f64) -> bool {
@@ -155,6 +169,15 @@ mod tests {
                 mul_portable(p.as_mut_slice(), alpha, a.as_slice(), b.as_slice(), beta, m, k);
                 assert!(c.iter().zip(p.iter()).all(|(x, y)| x.to_bits() == y.to_bits()), "{m}×{k}×{n}");
             }
+        }
+    }
+
+    #[test]
+    fn frobenius_norm_matches_nalgebra() {
+        let mut rng = Rng::new(8);
+        for (r, c) in [(0, 0), (1, 1), (3, 5), (12, 12), (21, 21)] {
+            let m = rng.matrix(r, c);
+            assert!((frobenius(&m) - m.norm()).abs() <= 1e-15 * m.norm().max(1.0));
         }
     }
 

@@ -246,11 +246,12 @@ fn transform_rhs(u: &DMatrix<f64>, q: &DMatrix<f64>, work: &mut LyapunovWorkspac
 /// `m ← (m + mᵀ)/2` in place.
 pub(crate) fn symmetrize(m: &mut DMatrix<f64>) {
     let n = m.nrows();
+    let s = m.as_mut_slice();
     for j in 0..n {
         for i in j + 1..n {
-            let v = 0.5 * (m[(i, j)] + m[(j, i)]);
-            m[(i, j)] = v;
-            m[(j, i)] = v;
+            let v = 0.5 * (s[i + j * n] + s[j + i * n]);
+            s[i + j * n] = v;
+            s[j + i * n] = v;
         }
     }
 }

@@ -42,7 +42,7 @@
 //! ([`crate::care::solve_care_g`]) takes over and the diagnostics say so.
 
 use crate::care::{check_square_inputs, residual_scale, solve_care_g, CareSolution, Diagnostics, Method};
-use crate::dense::{mul_into, positive_definite};
+use crate::dense::{frobenius, mul_into, positive_definite};
 use crate::error::RiccatiError;
 use crate::lyapunov::symmetrize;
 use crate::quasi_triangular::{solve_symmetric, Prepared};
@@ -181,7 +181,7 @@ impl WarmCare {
             *self = Self::new(a.nrows());
         }
         check_square_inputs(a, g, q, true, &mut self.tmp)?;
-        if x0.nrows() != a.nrows() || x0.ncols() != a.nrows() || !x0.iter().all(|v| v.is_finite()) {
+        if x0.nrows() != a.nrows() || x0.ncols() != a.nrows() || !x0.as_slice().iter().all(|v| v.is_finite()) {
             return Err(RiccatiError::DimensionMismatch("the warm start X0 must be a finite n×n matrix".into()));
         }
         if a.nrows() == 0 {
@@ -216,7 +216,7 @@ impl WarmCare {
         x0: &DMatrix<f64>,
         options: &NewtonOptions,
     ) -> Option<Outcome> {
-        let (a_norm, g_norm, q_norm) = (a.norm(), g.norm(), q.norm());
+        let (a_norm, g_norm, q_norm) = (frobenius(a), frobenius(g), frobenius(q));
         // X̃ in the reference's coordinates (a new reference at x0 if none).
         self.tmp2.copy_from(x0);
         symmetrize(&mut self.tmp2);
@@ -233,7 +233,7 @@ impl WarmCare {
             mul_into(&mut self.tmp, 1.0, &self.xt, &self.at, 0.0);
             mul_into(&mut self.tmp2, 1.0, &self.xt, &self.gx, 0.0);
             let residual_norm = assemble_residual(&mut self.res, &self.qt, &self.tmp, &self.tmp2);
-            let x_norm = self.xt.norm();
+            let x_norm = frobenius(&self.xt);
             let residual = residual_norm / residual_scale(a_norm, g_norm, q_norm, x_norm).max(f64::MIN_POSITIVE);
             if !residual.is_finite() {
                 return None;
@@ -261,8 +261,9 @@ impl WarmCare {
                 continue;
             }
             // TᵀN + NT = −R̃.
-            self.step.copy_from(&self.res);
-            self.step.neg_mut();
+            for (s, r) in self.step.as_mut_slice().iter_mut().zip(self.res.as_slice()) {
+                *s = -r;
+            }
             solve_symmetric(&self.reference.t, &self.prepared, &mut self.step);
             let t = if fresh && options.line_search {
                 mul_into(&mut self.tmp, 1.0, &self.step, &self.gt, 0.0);
@@ -277,7 +278,7 @@ impl WarmCare {
             symmetrize(&mut self.xt);
             fresh = false;
             step_before = last_step;
-            last_step = t * self.step.norm();
+            last_step = t * frobenius(&self.step);
         }
         None
     }
@@ -303,11 +304,11 @@ impl WarmCare {
             drift_sq += (m - t) * (m - t);
         }
         let drift = drift_sq.sqrt();
-        let m_norm = self.tmp.norm();
+        let m_norm = frobenius(&self.tmp);
         mul_into(&mut self.tmp2, -1.0, &self.xt, &self.tmp, 0.0);
         self.step.copy_from(&self.tmp2);
         add_transpose(&mut self.step, &self.tmp2);
-        let x_norm = self.xt.norm();
+        let x_norm = frobenius(&self.xt);
         let rounding = 4.0 * (n as f64) * f64::EPSILON;
         let certified = drift <= options.max_relative_drift * self.reference.spectral_abscissa().abs()
             && positive_definite(&mut self.tmp2, &self.xt, rounding * x_norm)
