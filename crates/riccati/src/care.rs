@@ -177,13 +177,13 @@ fn solve(
     }
     let (g_norm, q_norm) = (frobenius(g), frobenius(q));
     let alpha = if g_norm > 0.0 && q_norm > 0.0 { (q_norm / g_norm).sqrt() } else { 1.0 };
-    let g_scaled = g * alpha;
-    let q_scaled = q / alpha;
+    let g_scaled = map_entries(g, |v| v * alpha);
+    let q_scaled = map_entries(q, |v| v / alpha);
     let (x_scaled, iterations) = match sign_function_solution(a, &g_scaled, &q_scaled, options) {
         Ok(v) => v,
         Err(e) => return Err(explain_failure(a, g, e)),
     };
-    let mut x = x_scaled * alpha;
+    let mut x = map_entries(&x_scaled, |v| v * alpha);
     let mut eval = Evaluator::new(a, g, q);
     // Plain refinement unless the residual is already at the rounding level
     // (then only if X turns out not to be stabilising).
@@ -402,11 +402,23 @@ fn is_symmetric(m: &DMatrix<f64>) -> bool {
 fn hamiltonian(a: &DMatrix<f64>, g: &DMatrix<f64>, q: &DMatrix<f64>) -> DMatrix<f64> {
     let n = a.nrows();
     let mut h = DMatrix::zeros(2 * n, 2 * n);
-    h.view_mut((0, 0), (n, n)).copy_from(a);
-    h.view_mut((0, n), (n, n)).copy_from(&(-g));
-    h.view_mut((n, 0), (n, n)).copy_from(&(-q));
-    h.view_mut((n, n), (n, n)).copy_from(&(-a.transpose()));
+    let (hs, a, g, q) = (h.as_mut_slice(), a.as_slice(), g.as_slice(), q.as_slice());
+    for j in 0..n {
+        for i in 0..n {
+            hs[i + j * 2 * n] = a[i + j * n];
+            hs[i + (j + n) * 2 * n] = -g[i + j * n];
+            hs[i + n + j * 2 * n] = -q[i + j * n];
+            hs[i + n + (j + n) * 2 * n] = -a[j + i * n];
+        }
+    }
     h
+}
+
+/// `f` applied to every entry, over the contiguous storage.
+fn map_entries(m: &DMatrix<f64>, f: impl Fn(f64) -> f64) -> DMatrix<f64> {
+    let mut out = m.clone();
+    out.as_mut_slice().iter_mut().for_each(|x| *x = f(*x));
+    out
 }
 
 /// Steps 2 and 3: X from the sign of the Hamiltonian; also the iteration count.
@@ -418,22 +430,28 @@ fn sign_function_solution(
 ) -> Result<(DMatrix<f64>, usize), RiccatiError> {
     let n = a.nrows();
     let (w, iterations) = matrix_sign(hamiltonian(a, g, q), options.max_sign_iterations)?;
-    // [W12; W22 + I] X = −[W11 + I; W21]
+    // [W12; W22 + I] X = −[W11 + I; W21]: column j of the left side is
+    // column n + j of W (+1 at row n + j), of the right side −column j of W
+    // (−1 at row j).
     let mut lhs = DMatrix::zeros(2 * n, n);
     let mut rhs = DMatrix::zeros(2 * n, n);
-    lhs.view_mut((0, 0), (n, n)).copy_from(&w.view((0, n), (n, n)));
-    lhs.view_mut((n, 0), (n, n)).copy_from(&w.view((n, n), (n, n)));
-    rhs.view_mut((0, 0), (n, n)).copy_from(&(-w.view((0, 0), (n, n))));
-    rhs.view_mut((n, 0), (n, n)).copy_from(&(-w.view((n, 0), (n, n))));
-    for i in 0..n {
-        lhs[(n + i, i)] += 1.0;
-        rhs[(i, i)] -= 1.0;
+    let ws = w.as_slice();
+    for j in 0..n {
+        lhs.as_mut_slice()[j * 2 * n..(j + 1) * 2 * n].copy_from_slice(&ws[(n + j) * 2 * n..(n + j + 1) * 2 * n]);
+        for (r, &v) in rhs.as_mut_slice()[j * 2 * n..(j + 1) * 2 * n].iter_mut().zip(&ws[j * 2 * n..(j + 1) * 2 * n]) {
+            *r = -v;
+        }
+        lhs[(n + j, j)] += 1.0;
+        rhs[(j, j)] -= 1.0;
     }
     least_squares::solve_in_place(&mut lhs, &mut rhs).ok_or_else(|| {
         RiccatiError::NoStabilisingSolution("the stable invariant subspace has no graph form [I; X]".into())
     })?;
-    let mut x = rhs.rows(0, n).into_owned();
-    if !x.iter().all(|v| v.is_finite()) {
+    let mut x = DMatrix::zeros(n, n);
+    for (x, r) in x.as_mut_slice().chunks_exact_mut(n).zip(rhs.as_slice().chunks_exact(2 * n)) {
+        x.copy_from_slice(&r[..n]);
+    }
+    if !x.as_slice().iter().all(|v| v.is_finite()) {
         return Err(RiccatiError::NoStabilisingSolution("the stable subspace gives a non-finite X".into()));
     }
     symmetrize(&mut x);
@@ -487,27 +505,58 @@ fn matrix_sign(mut z: DMatrix<f64>, max_iterations: usize) -> Result<(DMatrix<f6
 /// Frobenius norms of the change and of the new z, in one pass. The sums run
 /// in four lanes: independent chains the compiler can vectorise, where one
 /// running sum would make every entry wait for the previous one's addition.
+/// Compiled for AVX2 when the CPU has it (same operations, same bits).
 fn sign_step(z: &mut [f64], inverse: &[f64], c: f64) -> (f64, f64) {
+    #[cfg(target_arch = "x86_64")]
+    if std::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU supports AVX2 (checked just above).
+        return unsafe { sign_step_avx2(z, inverse, c) };
+    }
+    sign_step_portable(z, inverse, c)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn sign_step_avx2(z: &mut [f64], inverse: &[f64], c: f64) -> (f64, f64) {
+    sign_step_portable(z, inverse, c)
+}
+
+#[inline(always)]
+fn sign_step_portable(z: &mut [f64], inverse: &[f64], c: f64) -> (f64, f64) {
+    // z/c, not z·(1/c): the near-axis CAREX records (2.4, 2.5) are decided
+    // by the last bits of the scaling phase. Without scaling (c = 1, most
+    // steps) the division is skipped, which changes no bit.
+    if c == 1.0 {
+        sign_step_lanes(z, inverse, |x, y| 0.5 * (x + y))
+    } else {
+        sign_step_lanes(z, inverse, |x, y| 0.5 * (x / c + c * y))
+    }
+}
+
+/// `z ← next(z, z⁻¹)` entrywise, with the sums of squares of the change and
+/// of the result in four lanes.
+#[inline(always)]
+fn sign_step_lanes(z: &mut [f64], inverse: &[f64], next: impl Fn(f64, f64) -> f64) -> (f64, f64) {
     const LANES: usize = 4;
     let mut change = [0.0; LANES];
     let mut size = [0.0; LANES];
-    let mut step = |x: &mut f64, y: f64, lane: usize| {
-        let next = 0.5 * (*x / c + c * y);
-        change[lane] += (next - *x) * (next - *x);
-        size[lane] += next * next;
-        *x = next;
-    };
     let mut zs = z.chunks_exact_mut(LANES);
     let mut ys = inverse.chunks_exact(LANES);
     for (x, y) in (&mut zs).zip(&mut ys) {
         for lane in 0..LANES {
-            step(&mut x[lane], y[lane], lane);
+            let new = next(x[lane], y[lane]);
+            change[lane] += (new - x[lane]) * (new - x[lane]);
+            size[lane] += new * new;
+            x[lane] = new;
         }
     }
     for (x, &y) in zs.into_remainder().iter_mut().zip(ys.remainder()) {
-        step(x, y, 0);
+        let new = next(*x, y);
+        change[0] += (new - *x) * (new - *x);
+        size[0] += new * new;
+        *x = new;
     }
-    (change.iter().sum(), size.iter().sum())
+    ((change[0] + change[1]) + (change[2] + change[3]), (size[0] + size[1]) + (size[2] + size[3]))
 }
 
 /// Whether rounding in the plain residual can limit the accuracy of X: the
