@@ -124,27 +124,51 @@ pub(crate) fn frobenius(m: &DMatrix<f64>) -> f64 {
 }
 
 /// Whether the symmetric `m − shift·I` is positive definite: Cholesky
-/// (Golub & Van Loan Alg. 4.2.1) in the scratch `work`, which is overwritten.
+/// (outer-product form, Golub & Van Loan §4.2.5) in the scratch `work`, which
+/// is overwritten. Compiled for AVX2 when the CPU has it (the same bits).
 pub(crate) fn positive_definite(work: &mut DMatrix<f64>, m: &DMatrix<f64>, shift: f64) -> bool {
     let n = m.nrows();
     work.copy_from(m);
-    let l = work.as_mut_slice();
+    #[cfg(target_arch = "x86_64")]
+    if std::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU supports AVX2 (checked just above).
+        return unsafe { cholesky_avx2(work.as_mut_slice(), n, shift) };
+    }
+    cholesky_portable(work.as_mut_slice(), n, shift)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn cholesky_avx2(l: &mut [f64], n: usize, shift: f64) -> bool {
+    cholesky_portable(l, n, shift)
+}
+
+/// Right-looking Cholesky of `l − shift·I` in place (lower triangle): each
+/// column, once final, is subtracted from the trailing columns as axpys down
+/// contiguous columns.
+#[inline(always)]
+fn cholesky_portable(l: &mut [f64], n: usize, shift: f64) -> bool {
     for j in 0..n {
-        let mut d = l[j + j * n] - shift;
-        for k in 0..j {
-            d -= l[j + k * n] * l[j + k * n];
-        }
+        l[j + j * n] -= shift;
+    }
+    for j in 0..n {
+        let d = l[j + j * n];
         if d.is_nan() || d <= 0.0 {
             return false;
         }
         let d = d.sqrt();
-        l[j + j * n] = d;
-        for i in j + 1..n {
-            let mut s = l[i + j * n];
-            for k in 0..j {
-                s -= l[i + k * n] * l[j + k * n];
+        let (done, rest) = l.split_at_mut((j + 1) * n);
+        let column = &mut done[j * n..];
+        column[j] = d;
+        for x in &mut column[j + 1..] {
+            *x /= d;
+        }
+        for (k, trailing) in rest.chunks_exact_mut(n).enumerate() {
+            let k = j + 1 + k;
+            let l_kj = column[k];
+            for (x, &y) in trailing[k..].iter_mut().zip(&column[k..]) {
+                *x -= y * l_kj;
             }
-            l[i + j * n] = s / d;
         }
     }
     true
@@ -178,6 +202,23 @@ mod tests {
         for (r, c) in [(0, 0), (1, 1), (3, 5), (12, 12), (21, 21)] {
             let m = rng.matrix(r, c);
             assert!((frobenius(&m) - m.norm()).abs() <= 1e-15 * m.norm().max(1.0));
+        }
+    }
+
+    #[test]
+    #[cfg(target_arch = "x86_64")]
+    fn cholesky_avx2_build_is_bitwise_identical() {
+        if !std::is_x86_feature_detected!("avx2") {
+            return;
+        }
+        let mut rng = Rng::new(9);
+        for n in [1, 5, 12, 21] {
+            let s = rng.spd(n, 0.1);
+            let (mut x, mut y) = (s.clone(), s.clone());
+            assert!(cholesky_portable(x.as_mut_slice(), n, 0.0));
+            // SAFETY: AVX2 checked above.
+            assert!(unsafe { cholesky_avx2(y.as_mut_slice(), n, 0.0) });
+            assert!(x.iter().zip(y.iter()).all(|(p, q)| p.to_bits() == q.to_bits()), "n = {n}");
         }
     }
 

@@ -13,8 +13,8 @@ use nalgebra::DMatrix;
 /// `a x = b` (a: m × n, m ≥ n; b: m × k); `a` is destroyed. `None` if R has
 /// a zero on its diagonal (A rank-deficient to working precision).
 ///
-/// Compiled for AVX2 when the CPU has it: the same operations in the same
-/// order, so the same bits.
+/// Compiled for AVX2 + FMA when the CPU has it; the portable build makes the
+/// same fused multiply-adds (`f64::mul_add`), so the same bits.
 pub(crate) fn solve_in_place(a: &mut DMatrix<f64>, b: &mut DMatrix<f64>) -> Option<()> {
     let (m, n) = a.shape();
     assert!(m >= n && b.nrows() == m, "least squares: A must be tall and B conform to it");
@@ -22,15 +22,15 @@ pub(crate) fn solve_in_place(a: &mut DMatrix<f64>, b: &mut DMatrix<f64>) -> Opti
         return Some(());
     }
     #[cfg(target_arch = "x86_64")]
-    if std::is_x86_feature_detected!("avx2") {
-        // SAFETY: the CPU supports AVX2 (checked just above).
+    if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
+        // SAFETY: the CPU supports AVX2 and FMA (checked just above).
         return unsafe { solve_avx2(a.as_mut_slice(), b.as_mut_slice(), m, n) };
     }
     solve_portable(a.as_mut_slice(), b.as_mut_slice(), m, n)
 }
 
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
+#[target_feature(enable = "avx2,fma")]
 fn solve_avx2(a: &mut [f64], b: &mut [f64], m: usize, n: usize) -> Option<()> {
     solve_portable(a, b, m, n)
 }
@@ -57,7 +57,7 @@ fn solve_portable(a: &mut [f64], b: &mut [f64], m: usize, n: usize) -> Option<()
             let x = c[i] / r_ii;
             c[i] = x;
             for (y, &r) in c[..i].iter_mut().zip(&a[i * m..i * m + i]) {
-                *y -= x * r;
+                *y = r.mul_add(-x, *y);
             }
         }
     }
@@ -87,10 +87,10 @@ fn reflector(x: &mut [f64]) -> Option<f64> {
 #[inline(always)]
 fn reflect(v: &[f64], tau: f64, c: &mut [f64]) {
     let w = c[0] + dot(&v[1..], &c[1..]);
-    let tw = tau * w;
-    c[0] -= tw;
+    let tw = -tau * w;
+    c[0] += tw;
     for (c, &v) in c[1..].iter_mut().zip(&v[1..]) {
-        *c -= tw * v;
+        *c = v.mul_add(tw, *c);
     }
 }
 
@@ -104,7 +104,7 @@ fn dot(x: &[f64], y: &[f64]) -> f64 {
     let tail: f64 = xs.remainder().iter().zip(ys.remainder()).map(|(a, b)| a * b).sum();
     for (a, b) in xs.zip(ys) {
         for lane in 0..LANES {
-            sum[lane] += a[lane] * b[lane];
+            sum[lane] = a[lane].mul_add(b[lane], sum[lane]);
         }
     }
     (sum[0] + sum[1]) + (sum[2] + sum[3]) + tail
@@ -130,6 +130,23 @@ mod tests {
             assert!(normal.norm() <= 1e-14 * scale * m as f64, "({m}, {n}): {:e}", normal.norm() / scale);
             let reference = a.clone().svd(true, true).solve(&b, 0.0).unwrap();
             assert!((&x - &reference).norm() <= 1e-12 * reference.norm().max(1.0), "({m}, {n})");
+        }
+    }
+
+    #[test]
+    #[cfg(target_arch = "x86_64")]
+    fn avx2_build_is_bitwise_identical() {
+        if !(std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma")) {
+            return;
+        }
+        let mut rng = Rng::new(7);
+        for (m, n, k) in [(3, 2, 1), (24, 12, 12), (42, 21, 21)] {
+            let (a, b) = (rng.matrix(m, n), rng.matrix(m, k));
+            let (mut a1, mut b1, mut a2, mut b2) = (a.clone(), b.clone(), a.clone(), b.clone());
+            solve_portable(a1.as_mut_slice(), b1.as_mut_slice(), m, n).unwrap();
+            // SAFETY: AVX2 and FMA checked above.
+            unsafe { solve_avx2(a2.as_mut_slice(), b2.as_mut_slice(), m, n) }.unwrap();
+            assert!(b1.iter().zip(b2.iter()).all(|(x, y)| x.to_bits() == y.to_bits()), "({m}, {n})");
         }
     }
 
