@@ -62,6 +62,12 @@ fn mul_portable(c: &mut [f64], alpha: f64, a: &[f64], b: &[f64], beta: f64, m: u
 #[allow(clippy::too_many_arguments)]
 fn rows<const NC: usize>(c: &mut [f64], alpha: f64, a: &[f64], b: &[f64], beta: f64, m: usize, k: usize, j0: usize) {
     let mut lo = 0;
+    // Blocks of three vectors first (n = 12, the SDRE loop's most common
+    // order, is one block): fewer broadcasts of B per product than 8 + 4.
+    while lo + 12 <= m {
+        block::<12, NC>(c, alpha, a, b, beta, m, k, j0, lo);
+        lo += 12;
+    }
     while lo + ROWS <= m {
         block::<ROWS, NC>(c, alpha, a, b, beta, m, k, j0, lo);
         lo += ROWS;
