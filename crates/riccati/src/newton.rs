@@ -119,6 +119,11 @@ pub struct WarmCare {
     /// Diagonal blocks of T.
     blocks: Vec<(usize, usize)>,
     schur_work: SchurWorkspace,
+    /// The last Q whose semidefiniteness was checked, and whether there is one.
+    q_seen: DMatrix<f64>,
+    q_checked: bool,
+    /// Whether `qt` is Q̃ for `q_seen` and the current reference.
+    qt_current: bool,
     /// The problem and the iterate in the reference's coordinates: Ã = UᵀAU, …
     at: DMatrix<f64>,
     gt: DMatrix<f64>,
@@ -151,6 +156,9 @@ impl WarmCare {
             prepared: Prepared::default(),
             blocks: Vec::with_capacity(n),
             schur_work: SchurWorkspace::new(n),
+            q_seen: z(),
+            q_checked: false,
+            qt_current: false,
             at: z(),
             gt: z(),
             qt: z(),
@@ -180,7 +188,15 @@ impl WarmCare {
         if self.at.nrows() != a.nrows() {
             *self = Self::new(a.nrows());
         }
-        check_square_inputs(a, g, q, true, &mut self.tmp)?;
+        // Q is usually the same from call to call (the weights): its
+        // semidefiniteness is checked again only when it changes.
+        let same_q = self.q_checked && q.shape() == self.q_seen.shape() && q.as_slice() == self.q_seen.as_slice();
+        check_square_inputs(a, g, q, !same_q, &mut self.tmp)?;
+        if !same_q {
+            self.q_seen.clone_from(q);
+            self.q_checked = true;
+            self.qt_current = false;
+        }
         if x0.nrows() != a.nrows() || x0.ncols() != a.nrows() || !x0.as_slice().iter().all(|v| v.is_finite()) {
             return Err(RiccatiError::DimensionMismatch("the warm start X0 must be a finite n×n matrix".into()));
         }
@@ -336,6 +352,7 @@ impl WarmCare {
         mul_into(&mut self.tmp, -1.0, g, &self.tmp2, 1.0);
         RealSchur::compute_into(&self.tmp, &mut self.reference, &mut self.schur_work).ok()?;
         self.reference.q.transpose_to(&mut self.reference_ut);
+        self.qt_current = false;
         self.reference.blocks_into(&mut self.blocks);
         self.has_reference =
             self.reference.spectral_abscissa() < 0.0 && self.prepared.prepare(&self.reference.t, &self.blocks).is_ok();
@@ -343,20 +360,29 @@ impl WarmCare {
     }
 
     /// Ã = UᵀAU, G̃ = UᵀGU, Q̃ = UᵀQU, X̃ = UᵀXU with X in `tmp2`.
+    /// Q̃ is kept while neither Q nor the reference changes.
     fn transform_problem(&mut self, a: &DMatrix<f64>, g: &DMatrix<f64>, q: &DMatrix<f64>) {
         let u = &self.reference.q;
-        for (m, out, symmetric) in [
+        let skip_q = self.qt_current;
+        for (index, (m, out, symmetric)) in [
             (a, &mut self.at, false),
             (g, &mut self.gt, true),
             (q, &mut self.qt, true),
             (&self.tmp2, &mut self.xt, true),
-        ] {
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            if skip_q && index == 2 {
+                continue;
+            }
             mul_into(&mut self.tmp, 1.0, m, u, 0.0);
             mul_into(out, 1.0, &self.reference_ut, &self.tmp, 0.0);
             if symmetric {
                 symmetrize(out);
             }
         }
+        self.qt_current = true;
     }
 }
 

@@ -123,3 +123,30 @@ fn a_sequence_reuses_the_schur_form_and_certifies_each_result() {
     // Most updates reuse the reference (no Schur form, drift > 0).
     assert!(exact < 20, "{exact} of 100 updates needed a new Schur form");
 }
+
+/// Q is re-checked and re-transformed only when it changes: a changed Q
+/// with the same reference gives its own solution, and a Q that turns
+/// indefinite is still rejected.
+#[test]
+fn a_changed_weight_is_noticed_by_the_state() {
+    let mut rng = Rng::new(71);
+    let [a, b, q, r] = random_care(&mut rng, 8, 3);
+    let g = control_weight(&a, &b, &r).unwrap();
+    let mut state = WarmCare::new(8);
+    let options = NewtonOptions::default();
+    let x = state.solve(&a, &g, &q, &solve_care_g(&a, &g, &q).unwrap().x, &options).unwrap().x;
+    // Same reference, Q scaled by 1.001: the answer must be the new problem's.
+    let q2 = &q * 1.001;
+    let warm = state.solve(&a, &g, &q2, &x, &options).unwrap();
+    let cold = solve_care_g(&a, &g, &q2).unwrap();
+    assert!((&warm.x - &cold.x).norm() <= 1e-11 * cold.x.norm());
+    // Back to Q, then an indefinite Q of the same shape.
+    let warm = state.solve(&a, &g, &q, &x, &options).unwrap();
+    assert!((&warm.x - &x).norm() <= 1e-11 * x.norm());
+    let mut indefinite = q.clone();
+    indefinite[(0, 0)] = -10.0 * q.norm();
+    assert!(matches!(
+        state.solve(&a, &g, &indefinite, &x, &options),
+        Err(RiccatiError::NotPositiveSemidefinite { name: "Q", .. })
+    ));
+}
