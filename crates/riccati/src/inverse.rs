@@ -74,7 +74,15 @@ pub(crate) fn invert_in_place(a: &mut DMatrix<f64>, work: &mut InverseWorkspace)
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 fn invert_avx2(data: &mut [f64], n: usize, work: &mut InverseWorkspace) -> Option<()> {
-    invert_portable(data, n, work)
+    // The Hamiltonians of the SDRE orders 12, 15, 18, 21: the size as a
+    // constant lets the compiler unroll every loop of the kernel.
+    match n {
+        24 => invert_portable(data, 24, work),
+        30 => invert_portable(data, 30, work),
+        36 => invert_portable(data, 36, work),
+        42 => invert_portable(data, 42, work),
+        _ => invert_portable(data, n, work),
+    }
 }
 
 /// Gauss–Jordan on the column-major `n × n` `data`; `work` sized to n.
@@ -107,17 +115,24 @@ fn finish(data: &mut [f64], n: usize, interchanges: &[usize]) -> Option<()> {
 }
 
 /// The row of the largest |a_ik|, i ≥ k, in column `col` (the first on
-/// ties), or `None` if it is 0 or not finite.
+/// ties), or `None` if it is 0 or not finite. The maximum in four lanes
+/// (branch-free, it vectorises), then the first row that attains it.
 #[inline(always)]
 fn pivot_row(col: &[f64], k: usize) -> Option<usize> {
-    let mut p = k;
-    let mut magnitude = -1.0;
-    for (i, x) in col[k..].iter().enumerate() {
-        if x.abs() > magnitude {
-            (p, magnitude) = (k + i, x.abs());
+    let tail = &col[k..];
+    let mut lanes = [0.0f64; 4];
+    let chunks = tail.chunks_exact(4);
+    let mut magnitude = chunks.remainder().iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    for c in chunks {
+        for (m, x) in lanes.iter_mut().zip(c) {
+            *m = m.max(x.abs());
         }
     }
-    (magnitude != 0.0 && magnitude.is_finite()).then_some(p)
+    magnitude = magnitude.max(lanes[0].max(lanes[1]).max(lanes[2].max(lanes[3])));
+    if magnitude == 0.0 || !magnitude.is_finite() {
+        return None;
+    }
+    tail.iter().position(|x| x.abs() == magnitude).map(|i| k + i)
 }
 
 /// Interchange rows k and p of every column.
