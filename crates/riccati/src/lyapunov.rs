@@ -27,6 +27,7 @@
 
 use nalgebra::DMatrix;
 
+use crate::dense::mul_into;
 use crate::error::RiccatiError;
 use crate::quasi_triangular::{solve_general, solve_symmetric, Prepared};
 use crate::schur::{check_quasi_triangular, RealSchur};
@@ -95,8 +96,7 @@ pub fn solve_lyapunov_dual(a: &DMatrix<f64>, q: &DMatrix<f64>) -> Result<DMatrix
 /// Solves `AᵀX + XA + Q = 0` into `out` given the Schur form `A = U T Uᵀ`,
 /// using the buffers of `work` (made by `LyapunovWorkspace::new(n)`).
 ///
-/// Apart from the products of nalgebra's `gemm` (whose large-size kernel packs
-/// into its own buffers), nothing is allocated.
+/// Nothing is allocated.
 ///
 /// Errors: `DimensionMismatch` (shapes of `schur`, `q`, `out`, `work`, or a `T`
 /// that is not upper quasi-triangular), `NonFinite("Q" | "Schur form")`,
@@ -121,7 +121,8 @@ pub fn solve_lyapunov_with_schur(
     let symmetric = is_numerically_symmetric(q);
     transform_rhs(&schur.q, q, work, symmetric);
     let solved = if symmetric {
-        work.prepared.prepare(&schur.t, &work.blocks).map(|()| solve_symmetric(&schur.t, &work.prepared, &mut work.c))
+        work.prepared.prepare_once(&schur.t, &work.blocks);
+        solve_symmetric(&schur.t, &work.prepared, &mut work.c)
     } else {
         solve_general(&schur.t, &work.blocks, &mut work.c)
     };
@@ -129,8 +130,8 @@ pub fn solve_lyapunov_with_schur(
         return Err(singular(&work.eigenvalues, i, j));
     }
     // X = U Y Uᵀ.
-    work.tmp.gemm(1.0, &schur.q, &work.c, 0.0);
-    out.gemm(1.0, &work.tmp, &work.ut, 0.0);
+    mul_into(&mut work.tmp, 1.0, &schur.q, &work.c, 0.0);
+    mul_into(out, 1.0, &work.tmp, &work.ut, 0.0);
     if symmetric {
         symmetrize(out);
     }
@@ -236,8 +237,8 @@ fn singular(eig: &[(f64, f64)], i: usize, j: usize) -> RiccatiError {
 /// `c = −Uᵀ Q U` (symmetrised on the symmetric path) and `ut = Uᵀ`.
 fn transform_rhs(u: &DMatrix<f64>, q: &DMatrix<f64>, work: &mut LyapunovWorkspace, symmetric: bool) {
     u.transpose_to(&mut work.ut);
-    work.tmp.gemm(1.0, q, u, 0.0);
-    work.c.gemm(-1.0, &work.ut, &work.tmp, 0.0);
+    mul_into(&mut work.tmp, 1.0, q, u, 0.0);
+    mul_into(&mut work.c, -1.0, &work.ut, &work.tmp, 0.0);
     if symmetric {
         symmetrize(&mut work.c);
     }

@@ -280,7 +280,7 @@ impl WarmCare {
             for (s, r) in self.step.as_mut_slice().iter_mut().zip(self.res.as_slice()) {
                 *s = -r;
             }
-            solve_symmetric(&self.reference.t, &self.prepared, &mut self.step);
+            solve_symmetric(&self.reference.t, &self.prepared, &mut self.step).ok()?;
             let t = if fresh && options.line_search {
                 mul_into(&mut self.tmp, 1.0, &self.step, &self.gt, 0.0);
                 mul_into(&mut self.tmp2, 1.0, &self.tmp, &self.step, 0.0);

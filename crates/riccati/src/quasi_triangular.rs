@@ -48,9 +48,10 @@ pub(crate) struct Prepared {
 }
 
 impl Prepared {
-    /// Prepare for T with the given diagonal blocks. Fails if a block
-    /// equation is singular (λ_i + λ_j = 0 to working precision).
-    pub(crate) fn prepare(&mut self, t: &DMatrix<f64>, blocks: &[(usize, usize)]) -> Result<(), ()> {
+    /// Prepare for T with the given diagonal blocks, for a single solve: Tᵀ
+    /// and the blocks only; [`solve_symmetric`] then solves each block
+    /// system as it comes (one elimination each, cheaper than an inverse).
+    pub(crate) fn prepare_once(&mut self, t: &DMatrix<f64>, blocks: &[(usize, usize)]) {
         let n = t.nrows();
         if self.tt.shape() != (n, n) {
             self.tt = DMatrix::zeros(n, n);
@@ -59,19 +60,30 @@ impl Prepared {
         self.blocks.clear();
         self.blocks.extend_from_slice(blocks);
         self.inverses.clear();
+    }
+
+    /// Prepare for T with the given diagonal blocks, for several solves: also
+    /// the inverses of the block systems. Fails if a block equation is
+    /// singular (λ_i + λ_j = 0 to working precision).
+    pub(crate) fn prepare(&mut self, t: &DMatrix<f64>, blocks: &[(usize, usize)]) -> Result<(), ()> {
+        self.prepare_once(t, blocks);
+        let n = t.nrows();
         let ts = t.as_slice();
         for (li, &(ls, q)) in blocks.iter().enumerate() {
             for &(ks, p) in &blocks[li..] {
                 let (k, l) = (Block { start: ks, size: p }, Block { start: ls, size: q });
                 let d = p * q;
-                let m = block_matrix(ts, n, k, l);
+                let mut m = block_matrix(ts, n, k, l);
+                // Columns of the inverse: the unit vectors solved for, one elimination.
+                let mut columns = [[0.0; 4]; 4];
+                for (i, e) in columns.iter_mut().enumerate().take(d) {
+                    e[i] = 1.0;
+                }
+                if !gauss_solve_columns(&mut m, &mut columns[..d], d) {
+                    return Err(());
+                }
                 let mut inverse = [[0.0; 4]; 4];
-                for col in 0..d {
-                    let (mut lu, mut e) = (m, [0.0; 4]);
-                    e[col] = 1.0;
-                    if !gauss_solve(&mut lu, &mut e, d) {
-                        return Err(());
-                    }
+                for (col, e) in columns[..d].iter().enumerate() {
                     for (row, &v) in e[..d].iter().enumerate() {
                         inverse[row][col] = v;
                     }
@@ -88,28 +100,30 @@ impl Prepared {
 
 /// Solves `TᵀY + YT = C` in place for symmetric C (`y` holds C on entry,
 /// its lower triangle is read; Y, symmetric, on exit), with T
-/// [`Prepared`]. Compiled for AVX2 when the CPU has it (the same operations,
-/// the same bits).
-pub(crate) fn solve_symmetric(t: &DMatrix<f64>, prepared: &Prepared, y: &mut DMatrix<f64>) {
+/// [`Prepared`]. Fails if a block system is singular (only possible after
+/// [`Prepared::prepare_once`]). Compiled for AVX2 when the CPU has it (the
+/// same operations, the same bits).
+pub(crate) fn solve_symmetric(t: &DMatrix<f64>, prepared: &Prepared, y: &mut DMatrix<f64>) -> Result<(), ()> {
     let n = t.nrows();
     #[cfg(target_arch = "x86_64")]
     if std::is_x86_feature_detected!("avx2") {
         // SAFETY: the CPU supports AVX2 (checked just above).
         return unsafe { symmetric_avx2(n, t.as_slice(), prepared, y.as_mut_slice()) };
     }
-    symmetric_portable(n, t.as_slice(), prepared, y.as_mut_slice());
+    symmetric_portable(n, t.as_slice(), prepared, y.as_mut_slice())
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn symmetric_avx2(n: usize, ts: &[f64], prepared: &Prepared, ys: &mut [f64]) {
-    symmetric_portable(n, ts, prepared, ys);
+fn symmetric_avx2(n: usize, ts: &[f64], prepared: &Prepared, ys: &mut [f64]) -> Result<(), ()> {
+    symmetric_portable(n, ts, prepared, ys)
 }
 
 #[inline(always)]
-fn symmetric_portable(n: usize, ts: &[f64], prepared: &Prepared, ys: &mut [f64]) {
+fn symmetric_portable(n: usize, ts: &[f64], prepared: &Prepared, ys: &mut [f64]) -> Result<(), ()> {
     let tts = prepared.tt.as_slice();
     let mut inverses = prepared.inverses.iter();
+    let inverted = !prepared.inverses.is_empty();
     let blocks = &prepared.blocks;
     for (li, &(ls, q)) in blocks.iter().enumerate() {
         if q == 2 {
@@ -132,7 +146,6 @@ fn symmetric_portable(n: usize, ts: &[f64], prepared: &Prepared, ys: &mut [f64])
         }
         // Down the block column: solve block (k, l), subtract it from the rows below.
         for &(ks, p) in &blocks[li..] {
-            let inverse = inverses.next().expect("one inverse per block pair");
             let d = p * q;
             let mut r = [0.0; 4];
             for b in 0..q {
@@ -141,8 +154,23 @@ fn symmetric_portable(n: usize, ts: &[f64], prepared: &Prepared, ys: &mut [f64])
                 }
             }
             let mut x = [0.0; 4];
-            for (x, row) in x[..d].iter_mut().zip(inverse) {
-                *x = row[..d].iter().zip(&r[..d]).map(|(m, r)| m * r).sum();
+            if inverted {
+                let inverse = inverses.next().expect("one inverse per block pair");
+                for (x, row) in x[..d].iter_mut().zip(inverse) {
+                    *x = row[..d].iter().zip(&r[..d]).map(|(m, r)| m * r).sum();
+                }
+            } else if d == 1 {
+                let sum = ts[ks + ks * n] + ts[ls + ls * n];
+                if sum == 0.0 || !sum.is_finite() {
+                    return Err(());
+                }
+                x[0] = r[0] / sum;
+            } else {
+                let mut m = block_matrix(ts, n, Block { start: ks, size: p }, Block { start: ls, size: q });
+                if !gauss_solve(&mut m, &mut r, d) {
+                    return Err(());
+                }
+                x = r;
             }
             if ks == ls && q == 2 {
                 let off = 0.5 * (x[1] + x[2]);
@@ -169,6 +197,7 @@ fn symmetric_portable(n: usize, ts: &[f64], prepared: &Prepared, ys: &mut [f64])
             ys[c + r * n] = ys[r + c * n];
         }
     }
+    Ok(())
 }
 
 /// Solves `TᵀY + YT = C` in place (`y` holds `C` on entry, `Y` on exit) for `T`
@@ -254,6 +283,11 @@ fn block_matrix(t: &[f64], n: usize, k: Block, l: Block) -> Small {
 /// Gaussian elimination with partial pivoting (Golub & Van Loan Alg. 3.4.1).
 /// Returns `false` on a zero or non-finite pivot.
 fn gauss_solve(m: &mut Small, r: &mut [f64; 4], d: usize) -> bool {
+    gauss_solve_columns(m, std::slice::from_mut(r), d)
+}
+
+/// [`gauss_solve`] for several right-hand sides at once (one elimination).
+fn gauss_solve_columns(m: &mut Small, rs: &mut [[f64; 4]], d: usize) -> bool {
     for col in 0..d {
         let mut piv = col;
         for row in col + 1..d {
@@ -267,7 +301,7 @@ fn gauss_solve(m: &mut Small, r: &mut [f64; 4], d: usize) -> bool {
         }
         if piv != col {
             m.swap(piv, col);
-            r.swap(piv, col);
+            rs.iter_mut().for_each(|r| r.swap(piv, col));
         }
         for row in col + 1..d {
             let f = m[row][col] / pivot;
@@ -276,16 +310,18 @@ fn gauss_solve(m: &mut Small, r: &mut [f64; 4], d: usize) -> bool {
                 for (x, p) in m[row][col + 1..d].iter_mut().zip(&pivot_row[col + 1..d]) {
                     *x -= f * p;
                 }
-                r[row] -= f * r[col];
+                rs.iter_mut().for_each(|r| r[row] -= f * r[col]);
             }
         }
     }
-    for row in (0..d).rev() {
-        let mut s = r[row];
-        for c in row + 1..d {
-            s -= m[row][c] * r[c];
+    for r in rs.iter_mut() {
+        for row in (0..d).rev() {
+            let mut s = r[row];
+            for c in row + 1..d {
+                s -= m[row][c] * r[c];
+            }
+            r[row] = s / m[row][row];
         }
-        r[row] = s / m[row][row];
     }
     true
 }
@@ -313,7 +349,11 @@ mod tests {
                 let mut symmetric = c.clone();
                 let mut prepared = Prepared::default();
                 prepared.prepare(t, &blocks).unwrap();
-                solve_symmetric(t, &prepared, &mut symmetric);
+                solve_symmetric(t, &prepared, &mut symmetric).unwrap();
+                let mut once = c.clone();
+                prepared.prepare_once(t, &blocks);
+                solve_symmetric(t, &prepared, &mut once).unwrap();
+                assert!((&once - &symmetric).norm() <= 1e-14 * symmetric.norm(), "n = {n}: once vs prepared");
                 let scale = general.norm();
                 assert!((&symmetric - &general).norm() <= 1e-13 * scale, "n = {n}");
                 assert_eq!(symmetric, symmetric.transpose(), "n = {n}: not exactly symmetric");
@@ -338,9 +378,9 @@ mod tests {
             let c = rng.matrix(n, n);
             let c = &c + c.transpose();
             let (mut x, mut y) = (c.clone(), c.clone());
-            symmetric_portable(n, schur.t.as_slice(), &prepared, x.as_mut_slice());
+            symmetric_portable(n, schur.t.as_slice(), &prepared, x.as_mut_slice()).unwrap();
             // SAFETY: AVX2 checked above.
-            unsafe { symmetric_avx2(n, schur.t.as_slice(), &prepared, y.as_mut_slice()) };
+            unsafe { symmetric_avx2(n, schur.t.as_slice(), &prepared, y.as_mut_slice()) }.unwrap();
             assert!(x.iter().zip(y.iter()).all(|(p, q)| p.to_bits() == q.to_bits()), "n = {n}");
         }
     }
@@ -351,6 +391,10 @@ mod tests {
         let t = DMatrix::from_row_slice(2, 2, &[1.0, 1.0, 0.0, -1.0]);
         let blocks = [(0, 1), (1, 1)];
         assert!(Prepared::default().prepare(&t, &blocks).is_err());
+        let mut once = Prepared::default();
+        once.prepare_once(&t, &blocks);
+        let mut y = DMatrix::from_row_slice(2, 2, &[1.0, 0.5, 0.5, 1.0]);
+        assert!(solve_symmetric(&t, &once, &mut y).is_err());
         let mut y = DMatrix::from_row_slice(2, 2, &[1.0, 0.5, 0.5, 1.0]);
         assert!(solve_general(&t, &blocks, &mut y).is_err());
     }
