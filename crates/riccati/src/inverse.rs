@@ -258,24 +258,43 @@ fn one_step(data: &mut [f64], n: usize, k: usize, work: &mut InverseWorkspace) -
 /// so the blocks of f and g stay in registers across the columns.
 #[inline(always)]
 fn fused_update(data: &mut [f64], n: usize, f: &[f64], r: &[f64], g: &[f64], s: &[f64]) {
-    let blocks = n / ROWS;
+    // Blocks of ROWS rows, the last one taking the n mod ROWS leftover rows
+    // too (one register block of 8 to 15 rows instead of a scalar tail).
+    let tail = n % ROWS;
+    let blocks = if n >= ROWS && tail != 0 { n / ROWS - 1 } else { n / ROWS };
     for b in 0..blocks {
-        let lo = b * ROWS;
-        let fb: [f64; ROWS] = f[lo..lo + ROWS].try_into().expect("a full block");
-        let gb: [f64; ROWS] = g[lo..lo + ROWS].try_into().expect("a full block");
-        for ((col, &rj), &sj) in data.chunks_exact_mut(n).zip(r).zip(s) {
-            let x: &mut [f64; ROWS] = (&mut col[lo..lo + ROWS]).try_into().expect("a full block");
-            for ((x, &fi), &gi) in x.iter_mut().zip(&fb).zip(&gb) {
-                *x = gi.mul_add(sj, fi.mul_add(rj, *x));
+        fused_block::<ROWS>(data, n, b * ROWS, f, r, g, s);
+    }
+    let lo = blocks * ROWS;
+    match n - lo {
+        0 | ROWS => {}
+        9 => fused_block::<9>(data, n, lo, f, r, g, s),
+        10 => fused_block::<10>(data, n, lo, f, r, g, s),
+        11 => fused_block::<11>(data, n, lo, f, r, g, s),
+        12 => fused_block::<12>(data, n, lo, f, r, g, s),
+        13 => fused_block::<13>(data, n, lo, f, r, g, s),
+        14 => fused_block::<14>(data, n, lo, f, r, g, s),
+        15 => fused_block::<15>(data, n, lo, f, r, g, s),
+        _ => {
+            for ((col, &rj), &sj) in data.chunks_exact_mut(n).zip(r).zip(s) {
+                for ((x, &fi), &gi) in col[lo..].iter_mut().zip(&f[lo..]).zip(&g[lo..]) {
+                    *x = gi.mul_add(sj, fi.mul_add(rj, *x));
+                }
             }
         }
     }
-    let lo = blocks * ROWS;
-    if lo < n {
-        for ((col, &rj), &sj) in data.chunks_exact_mut(n).zip(r).zip(s) {
-            for ((x, &fi), &gi) in col[lo..].iter_mut().zip(&f[lo..]).zip(&g[lo..]) {
-                *x = gi.mul_add(sj, fi.mul_add(rj, *x));
-            }
+}
+
+/// Rows `lo..lo + R` of every column: `a ← fma(g, s_j, fma(f, r_j, a))`,
+/// the block of f and g in registers.
+#[inline(always)]
+fn fused_block<const R: usize>(data: &mut [f64], n: usize, lo: usize, f: &[f64], r: &[f64], g: &[f64], s: &[f64]) {
+    let fb: [f64; R] = f[lo..lo + R].try_into().expect("a full block");
+    let gb: [f64; R] = g[lo..lo + R].try_into().expect("a full block");
+    for ((col, &rj), &sj) in data.chunks_exact_mut(n).zip(r).zip(s) {
+        let x: &mut [f64; R] = (&mut col[lo..lo + R]).try_into().expect("a full block");
+        for ((x, &fi), &gi) in x.iter_mut().zip(&fb).zip(&gb) {
+            *x = gi.mul_add(sj, fi.mul_add(rj, *x));
         }
     }
 }
