@@ -120,15 +120,18 @@ fn finish(data: &mut [f64], n: usize, interchanges: &[usize]) -> Option<()> {
 #[inline(always)]
 fn pivot_row(col: &[f64], k: usize) -> Option<usize> {
     let tail = &col[k..];
+    // `if y > m` (not f64::max, whose NaN rules cost extra instructions per
+    // entry): a NaN is never selected.
+    let larger = |m: f64, y: f64| if y > m { y } else { m };
     let mut lanes = [0.0f64; 4];
     let chunks = tail.chunks_exact(4);
-    let mut magnitude = chunks.remainder().iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let mut magnitude = chunks.remainder().iter().fold(0.0f64, |m, x| larger(m, x.abs()));
     for c in chunks {
         for (m, x) in lanes.iter_mut().zip(c) {
-            *m = m.max(x.abs());
+            *m = larger(*m, x.abs());
         }
     }
-    magnitude = magnitude.max(lanes[0].max(lanes[1]).max(lanes[2].max(lanes[3])));
+    magnitude = larger(magnitude, larger(larger(lanes[0], lanes[1]), larger(lanes[2], lanes[3])));
     if magnitude == 0.0 || !magnitude.is_finite() {
         return None;
     }
