@@ -156,13 +156,29 @@ pub(crate) fn reduce(a: &mut [f64], n: usize, tau: &mut [f64], w: &mut [f64]) {
         // Left: A[k+1..n, k+1..n] ← (I − τ v vᵀ) A[k+1..n, k+1..n].
         for j in 0..m {
             let c = &mut tail[j * n + k + 1..(j + 1) * n];
-            let s = t * v.iter().zip(c.iter()).map(|(x, y)| x * y).sum::<f64>();
+            let s = t * dot(v, c);
             for (ci, vi) in c.iter_mut().zip(v) {
                 *ci -= s * vi;
             }
         }
         head[col + k + 1] = beta;
     }
+}
+
+/// xᵀy summed in four lanes: independent chains, where one running sum
+/// would make every product wait for the previous addition (the left
+/// update's dot products were most of the reduction's time).
+#[inline(always)]
+fn dot(x: &[f64], y: &[f64]) -> f64 {
+    let mut lanes = [0.0; 4];
+    let (xs, ys) = (x.chunks_exact(4), y.chunks_exact(4));
+    let tail: f64 = xs.remainder().iter().zip(ys.remainder()).map(|(a, b)| a * b).sum();
+    for (a, b) in xs.zip(ys) {
+        for k in 0..4 {
+            lanes[k] += a[k] * b[k];
+        }
+    }
+    (lanes[0] + lanes[1]) + (lanes[2] + lanes[3]) + tail
 }
 
 /// Forms `Q = H₀ ⋯ H_{n−3}` in `q` (column-major `n × n`, overwritten) from the
@@ -189,7 +205,7 @@ pub(crate) fn accumulate_q(a: &[f64], n: usize, tau: &[f64], q: &mut [f64]) {
         for j in k + 2..n {
             let c = &mut q[j * n + k + 1..(j + 1) * n];
             let (c0, cr) = c.split_first_mut().expect("nonempty column");
-            let s = t * (*c0 + vt.iter().zip(cr.iter()).map(|(x, y)| x * y).sum::<f64>());
+            let s = t * (*c0 + dot(vt, cr));
             *c0 -= s;
             for (ci, vi) in cr.iter_mut().zip(vt) {
                 *ci -= s * vi;
