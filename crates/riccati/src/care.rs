@@ -466,13 +466,14 @@ fn matrix_sign(mut z: DMatrix<f64>, max_iterations: usize) -> Result<(DMatrix<f6
     let mut scaling = true;
     let mut previous_change = f64::INFINITY;
     for iteration in 1..=max_iterations {
-        inverse.copy_from(&z);
+        // `inverse` holds the iterate: a copy at first, then the sign step's
+        // second output.
         invert_in_place(&mut inverse, &mut work).ok_or_else(|| {
             RiccatiError::NoStabilisingSolution("a sign-function iterate is singular (eigenvalue at 0)".into())
         })?;
         let log_det = if scaling { work.log_abs_determinant() } else { f64::NAN };
         let c = if scaling && log_det.is_finite() { (log_det / dim as f64).exp() } else { 1.0 };
-        let (change, size) = sign_step(z.as_mut_slice(), inverse.as_slice(), c);
+        let (change, size) = sign_step(z.as_mut_slice(), inverse.as_mut_slice(), c);
         let change = (change / size).sqrt();
         // Scaling speeds up the start and would spoil the quadratic end phase.
         if change < 1e-2 {
@@ -501,12 +502,13 @@ fn matrix_sign(mut z: DMatrix<f64>, max_iterations: usize) -> Result<(DMatrix<f6
     Ok((z, max_iterations))
 }
 
-/// One Newton step `z ← (z/c + c z⁻¹)/2` (`inverse` = z⁻¹) and the squared
-/// Frobenius norms of the change and of the new z, in one pass. The sums run
-/// in four lanes: independent chains the compiler can vectorise, where one
-/// running sum would make every entry wait for the previous one's addition.
-/// Compiled for AVX2 when the CPU has it (same operations, same bits).
-fn sign_step(z: &mut [f64], inverse: &[f64], c: f64) -> (f64, f64) {
+/// One Newton step `z ← (z/c + c z⁻¹)/2` (`inverse` = z⁻¹ on entry, the new
+/// z on exit, ready to be inverted) and the squared Frobenius norms of the
+/// change and of the new z, in one pass. The sums run in four lanes:
+/// independent chains the compiler can vectorise, where one running sum would
+/// make every entry wait for the previous one's addition. Compiled for AVX2
+/// when the CPU has it (same operations, same bits).
+fn sign_step(z: &mut [f64], inverse: &mut [f64], c: f64) -> (f64, f64) {
     #[cfg(target_arch = "x86_64")]
     if std::is_x86_feature_detected!("avx2") {
         // SAFETY: the CPU supports AVX2 (checked just above).
@@ -517,12 +519,12 @@ fn sign_step(z: &mut [f64], inverse: &[f64], c: f64) -> (f64, f64) {
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn sign_step_avx2(z: &mut [f64], inverse: &[f64], c: f64) -> (f64, f64) {
+fn sign_step_avx2(z: &mut [f64], inverse: &mut [f64], c: f64) -> (f64, f64) {
     sign_step_portable(z, inverse, c)
 }
 
 #[inline(always)]
-fn sign_step_portable(z: &mut [f64], inverse: &[f64], c: f64) -> (f64, f64) {
+fn sign_step_portable(z: &mut [f64], inverse: &mut [f64], c: f64) -> (f64, f64) {
     // z/c, not z·(1/c): the near-axis CAREX records (2.4, 2.5) are decided
     // by the last bits of the scaling phase. Without scaling (c = 1, most
     // steps) the division is skipped, which changes no bit.
@@ -533,28 +535,30 @@ fn sign_step_portable(z: &mut [f64], inverse: &[f64], c: f64) -> (f64, f64) {
     }
 }
 
-/// `z ← next(z, z⁻¹)` entrywise, with the sums of squares of the change and
-/// of the result in four lanes.
+/// `z ← next(z, z⁻¹)` entrywise into both buffers, with the sums of squares
+/// of the change and of the result in four lanes.
 #[inline(always)]
-fn sign_step_lanes(z: &mut [f64], inverse: &[f64], next: impl Fn(f64, f64) -> f64) -> (f64, f64) {
+fn sign_step_lanes(z: &mut [f64], inverse: &mut [f64], next: impl Fn(f64, f64) -> f64) -> (f64, f64) {
     const LANES: usize = 4;
     let mut change = [0.0; LANES];
     let mut size = [0.0; LANES];
     let mut zs = z.chunks_exact_mut(LANES);
-    let mut ys = inverse.chunks_exact(LANES);
+    let mut ys = inverse.chunks_exact_mut(LANES);
     for (x, y) in (&mut zs).zip(&mut ys) {
         for lane in 0..LANES {
             let new = next(x[lane], y[lane]);
             change[lane] += (new - x[lane]) * (new - x[lane]);
             size[lane] += new * new;
             x[lane] = new;
+            y[lane] = new;
         }
     }
-    for (x, &y) in zs.into_remainder().iter_mut().zip(ys.remainder()) {
-        let new = next(*x, y);
+    for (x, y) in zs.into_remainder().iter_mut().zip(ys.into_remainder()) {
+        let new = next(*x, *y);
         change[0] += (new - *x) * (new - *x);
         size[0] += new * new;
         *x = new;
+        *y = new;
     }
     ((change[0] + change[1]) + (change[2] + change[3]), (size[0] + size[1]) + (size[2] + size[3]))
 }
