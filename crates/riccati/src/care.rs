@@ -666,24 +666,15 @@ impl Evaluator {
     fn residual(&mut self, a: &DMatrix<f64>, g: &DMatrix<f64>, q: &DMatrix<f64>, x: &DMatrix<f64>) -> f64 {
         mul_into(&mut self.xa, 1.0, x, a, 0.0);
         mul_into(&mut self.xg, 1.0, x, g, 0.0);
-        let res = &mut self.closed; // scratch until the next diagnose
-        res.copy_from(q);
-        mul_into(res, -1.0, &self.xg, x, 1.0);
-        let n = a.nrows();
-        let mut sum = 0.0;
-        for j in 0..n {
-            for i in 0..n {
-                // (Res + Resᵀ)/2 entry by entry, Res = XA + (XA)ᵀ − XGX + Q.
-                let value = self.xa[(i, j)] + self.xa[(j, i)] + 0.5 * (res[(i, j)] + res[(j, i)]);
-                sum += value * value;
-            }
-        }
+        // XGX into `closed` (scratch until the next diagnose), the residual into `xg`.
+        mul_into(&mut self.closed, 1.0, &self.xg, x, 0.0);
+        let norm = assemble_residual(&mut self.xg, q, &self.xa, &self.closed);
         let (a_norm, g_norm, q_norm) = self.norms;
         let scale = residual_scale(a_norm, g_norm, q_norm, frobenius(x));
         if scale == 0.0 {
-            sum.sqrt()
+            norm
         } else {
-            sum.sqrt() / scale
+            norm / scale
         }
     }
 
@@ -714,6 +705,25 @@ impl Evaluator {
             method: Method::SignFunction,
         })
     }
+}
+
+/// The CARE residual `R = Q + P + Pᵀ − (S + Sᵀ)/2` (symmetric by
+/// construction) for P = XA, S = XGX, in one pass over the lower triangle;
+/// returns ‖R‖_F. Shared by the direct solver and the warm iteration.
+pub(crate) fn assemble_residual(r: &mut DMatrix<f64>, q: &DMatrix<f64>, p: &DMatrix<f64>, s: &DMatrix<f64>) -> f64 {
+    let n = r.nrows();
+    let (rs, qs, ps, ss) = (r.as_mut_slice(), q.as_slice(), p.as_slice(), s.as_slice());
+    let mut sum = 0.0;
+    for j in 0..n {
+        for i in j..n {
+            let (lower, upper) = (i + j * n, j + i * n);
+            let value = qs[lower] + (ps[lower] + ps[upper]) - 0.5 * (ss[lower] + ss[upper]);
+            rs[lower] = value;
+            rs[upper] = value;
+            sum += if i == j { value * value } else { 2.0 * value * value };
+        }
+    }
+    sum.sqrt()
 }
 
 /// Prefer "not stabilisable" when that is the cause of a failure.

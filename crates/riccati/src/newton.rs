@@ -41,7 +41,9 @@
 //! If the start is not stabilising or the iteration fails, the direct method
 //! ([`crate::care::solve_care_g`]) takes over and the diagnostics say so.
 
-use crate::care::{check_square_inputs, residual_scale, solve_care_g, CareSolution, Diagnostics, Method};
+use crate::care::{
+    assemble_residual, check_square_inputs, residual_scale, solve_care_g, CareSolution, Diagnostics, Method,
+};
 use crate::dense::{frobenius, mul_into, positive_definite};
 use crate::error::RiccatiError;
 use crate::lyapunov::symmetrize;
@@ -384,24 +386,6 @@ impl WarmCare {
         }
         self.qt_current = true;
     }
-}
-
-/// `R = Q + P + Pᵀ − (S + Sᵀ)/2` (symmetric by construction) for P = X̃Ã,
-/// S = X̃G̃X̃, in one pass over the lower triangle; returns ‖R‖_F.
-fn assemble_residual(r: &mut DMatrix<f64>, q: &DMatrix<f64>, p: &DMatrix<f64>, s: &DMatrix<f64>) -> f64 {
-    let n = r.nrows();
-    let (rs, qs, ps, ss) = (r.as_mut_slice(), q.as_slice(), p.as_slice(), s.as_slice());
-    let mut sum = 0.0;
-    for j in 0..n {
-        for i in j..n {
-            let (lower, upper) = (i + j * n, j + i * n);
-            let value = qs[lower] + (ps[lower] + ps[upper]) - 0.5 * (ss[lower] + ss[upper]);
-            rs[lower] = value;
-            rs[upper] = value;
-            sum += if i == j { value * value } else { 2.0 * value * value };
-        }
-    }
-    sum.sqrt()
 }
 
 /// `m ← m + tᵀ`.
