@@ -148,21 +148,28 @@ fn swap_rows(data: &mut [f64], n: usize, k: usize, p: usize) {
     }
 }
 
+/// The start of step k: pivot row, interchange, the pivot recorded, the
+/// multipliers −f1 (0 at k) in `work.f1`; returns 1/pivot.
+#[inline(always)]
+fn start_step(data: &mut [f64], n: usize, k: usize, work: &mut InverseWorkspace) -> Option<f64> {
+    let p = pivot_row(&data[k * n..(k + 1) * n], k)?;
+    work.interchanges[k] = p;
+    swap_rows(data, n, k, p);
+    let pivot = data[k * n + k];
+    work.pivots[k] = pivot;
+    for (f, &a) in work.f1.iter_mut().zip(&data[k * n..(k + 1) * n]) {
+        *f = -a;
+    }
+    work.f1[k] = 0.0;
+    Some(1.0 / pivot)
+}
+
 /// Steps k and k + 1 (both rank-one updates in one pass).
 #[inline(always)]
 fn two_steps(data: &mut [f64], n: usize, k: usize, work: &mut InverseWorkspace) -> Option<()> {
     let l = k + 1;
     // Step k: pivot, multipliers −f1 (0 at k), scaled row r1.
-    let p = pivot_row(&data[k * n..(k + 1) * n], k)?;
-    work.interchanges[k] = p;
-    swap_rows(data, n, k, p);
-    let pivot1 = data[k * n + k];
-    work.pivots[k] = pivot1;
-    let inv1 = 1.0 / pivot1;
-    for (f, &a) in work.f1.iter_mut().zip(&data[k * n..(k + 1) * n]) {
-        *f = -a;
-    }
-    work.f1[k] = 0.0;
+    let inv1 = start_step(data, n, k, work)?;
     for (r, col) in work.r1.iter_mut().zip(data.chunks_exact(n)) {
         *r = col[k] * inv1;
     }
@@ -230,16 +237,7 @@ fn two_steps(data: &mut [f64], n: usize, k: usize, work: &mut InverseWorkspace) 
 /// Step k alone (the last one when n is odd).
 #[inline(always)]
 fn one_step(data: &mut [f64], n: usize, k: usize, work: &mut InverseWorkspace) -> Option<()> {
-    let p = pivot_row(&data[k * n..(k + 1) * n], k)?;
-    work.interchanges[k] = p;
-    swap_rows(data, n, k, p);
-    let pivot = data[k * n + k];
-    work.pivots[k] = pivot;
-    let inv = 1.0 / pivot;
-    for (f, &a) in work.f1.iter_mut().zip(&data[k * n..(k + 1) * n]) {
-        *f = -a;
-    }
-    work.f1[k] = 0.0;
+    let inv = start_step(data, n, k, work)?;
     for (j, col) in data.chunks_exact_mut(n).enumerate() {
         if j != k {
             let r = col[k] * inv;
