@@ -2,10 +2,12 @@
 //! general-purpose GEMM spends more on packing and allocating than on
 //! arithmetic.
 //!
-//! The product is compiled twice, portable and for AVX2 + FMA, and chosen at
-//! run time. Its sums are fused multiply-adds in a fixed order (the portable
-//! build uses `f64::mul_add`, exact in software where the CPU has no FMA), so
-//! results are bit for bit the same on every machine.
+//! The product and the Cholesky test are compiled twice, portable and for
+//! AVX2 (+ FMA for the product), and chosen at run time. The product's sums
+//! are fused multiply-adds in a fixed order (the portable build uses
+//! `f64::mul_add`, exact in software where the CPU has no FMA), the
+//! Cholesky's plain operations, so results are bit for bit the same on every
+//! machine. Also the Frobenius norm over the contiguous storage.
 
 use nalgebra::DMatrix;
 
