@@ -1,9 +1,12 @@
 //! `ffsim`: run formation-flying scenarios and evaluate individual models.
 
+mod interrupt;
+mod progress;
+
 use clap::{Parser, Subcommand};
 use ffsim::scenario::Scenario;
-use ffsim::sim::{run_to_directory, RunStatus};
-use std::io::{self, BufWriter};
+use ffsim::sim::{preflight, run_to_directory, RunOptions, RunStatus};
+use std::io::{self, BufWriter, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -24,40 +27,104 @@ enum Command {
         #[arg(long, short)]
         out: Option<PathBuf>,
     },
+    /// Check a scenario without running it: the file, then the checks that
+    /// need its models (loop bandwidth, keep-out of the targets).
+    Validate {
+        /// Scenario file (TOML).
+        scenario: PathBuf,
+    },
     /// Answer JSON Lines model queries from standard input (see the user guide).
     Eval,
 }
 
+/// Exit status of a run stopped by `safety.max_wall_s`.
+const EXIT_TIMEOUT: u8 = 3;
+/// Exit status of a run stopped by Ctrl-C (128 + SIGINT).
+const EXIT_INTERRUPTED: u8 = 130;
+
 fn main() -> ExitCode {
     match Cli::parse().command {
         Command::Run { scenario, out } => run(scenario, out),
+        Command::Validate { scenario } => validate(scenario),
         Command::Eval => eval(),
     }
 }
 
-fn run(path: Option<PathBuf>, out: Option<PathBuf>) -> ExitCode {
-    let scenario = match &path {
+/// Write to standard output; a closed pipe (`ffsim run … | head`) is not an
+/// error worth a panic: the rest is dropped.
+fn say(text: &str) {
+    let mut out = io::stdout().lock();
+    let _ = out.write_all(text.as_bytes()).and_then(|_| out.flush());
+}
+
+fn load(path: Option<&PathBuf>) -> Result<Scenario, ExitCode> {
+    let scenario = match path {
         Some(path) => Scenario::from_file(path),
         None => Ok(Scenario::default_scenario()),
     };
-    let scenario = match scenario {
+    scenario.map_err(|e| {
+        eprintln!("error: {e}");
+        ExitCode::FAILURE
+    })
+}
+
+fn run(path: Option<PathBuf>, out: Option<PathBuf>) -> ExitCode {
+    let scenario = match load(path.as_ref()) {
         Ok(s) => s,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return ExitCode::FAILURE;
-        }
+        Err(code) => return code,
     };
     let directory = out.unwrap_or_else(|| PathBuf::from("out").join(&scenario.name));
-    match run_to_directory(&scenario, &directory) {
+    let options = RunOptions { interrupt: Some(interrupt::install()) };
+    let mut display = progress::Display::new();
+    let result = run_to_directory(&scenario, &directory, &options, &mut |p| display.update(p));
+    display.finish();
+    match result {
         Ok(summary) => {
-            print!("{}", summary.to_text());
-            println!("outputs: {}", directory.display());
-            if summary.status == RunStatus::Completed {
-                ExitCode::SUCCESS
-            } else {
-                eprintln!("error: run failed: {}", summary.error.as_deref().unwrap_or("unknown"));
-                ExitCode::FAILURE
+            say(&summary.to_text());
+            say(&format!("outputs: {}\n", directory.display()));
+            for w in &summary.warnings {
+                eprintln!("warning: {w}");
             }
+            match summary.status {
+                RunStatus::Completed => ExitCode::SUCCESS,
+                RunStatus::Interrupted => {
+                    eprintln!("error: run interrupted: {}", summary.error.as_deref().unwrap_or("Ctrl-C"));
+                    ExitCode::from(EXIT_INTERRUPTED)
+                }
+                RunStatus::Timeout => {
+                    eprintln!("error: run timed out: {}", summary.error.as_deref().unwrap_or("max_wall_s"));
+                    ExitCode::from(EXIT_TIMEOUT)
+                }
+                _ => {
+                    eprintln!("error: run failed: {}", summary.error.as_deref().unwrap_or("unknown"));
+                    ExitCode::FAILURE
+                }
+            }
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn validate(path: PathBuf) -> ExitCode {
+    let scenario = match load(Some(&path)) {
+        Ok(s) => s,
+        Err(code) => return code,
+    };
+    match preflight(&scenario) {
+        Ok(checks) => {
+            for w in &checks.warnings {
+                eprintln!("warning: {w}");
+            }
+            say(&format!(
+                "{}: valid ({} deputies, {} s)\n",
+                path.display(),
+                scenario.deputies.len(),
+                scenario.duration_s
+            ));
+            ExitCode::SUCCESS
         }
         Err(e) => {
             eprintln!("error: {e}");
@@ -75,6 +142,7 @@ fn eval() -> ExitCode {
             eprintln!("ffsim eval: {} of {} lines failed", report.failed, report.answered);
             ExitCode::FAILURE
         }
+        Err(e) if e.kind() == io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: ffsim eval: {e}");
             ExitCode::FAILURE

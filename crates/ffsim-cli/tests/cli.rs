@@ -134,3 +134,97 @@ fn eval_answers_every_line_and_reports_failure() {
     let good = ffsim(&["eval"], Some("{\"model\":\"kepler\",\"e\":0.0,\"M\":0.5}\n"));
     assert!(good.status.success());
 }
+
+/// `ffsim validate` says a good file is valid and refuses a bad one with the
+/// key, without writing anything.
+#[test]
+fn validate_checks_without_running() {
+    let dir = temp_dir("validate");
+    let file = dir.join("scenario.toml");
+    std::fs::write(&file, GOOD).unwrap();
+    let output = ffsim(&["validate", file.to_str().unwrap()], None);
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    assert!(String::from_utf8_lossy(&output.stdout).contains("valid"));
+    std::fs::write(&file, GOOD.replace("duration_s = 600.0", "duration_s = -600.0")).unwrap();
+    let output = ffsim(&["validate", file.to_str().unwrap()], None);
+    assert_eq!(output.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&output.stderr).contains("scenario.toml: duration_s: got -600"));
+}
+
+/// `ffsim run … | head`: the reader goes away, the run still ends cleanly
+/// (no panic on the broken pipe) with its outputs written.
+#[test]
+fn a_closed_stdout_is_not_a_panic() {
+    let dir = temp_dir("pipe");
+    let file = dir.join("scenario.toml");
+    std::fs::write(&file, GOOD).unwrap();
+    let out = dir.join("out");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_ffsim"))
+        .args(["run", file.to_str().unwrap(), "--out", out.to_str().unwrap()])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let output = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert!(output.status.success(), "{stderr}");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["status"], "completed");
+}
+
+/// Ctrl-C (SIGINT) ends a run cleanly: `trajectory.csv` holds whole rows up
+/// to where it stopped and `summary.json` says `"interrupted"`; exit 130.
+#[cfg(unix)]
+#[test]
+fn sigint_leaves_readable_outputs() {
+    let dir = temp_dir("sigint");
+    let file = dir.join("scenario.toml");
+    // Long enough to be interrupted: a controlled day at 1 Hz with a row a second.
+    let long =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/leo-formation-keeping.toml"))
+            .unwrap()
+            .replace("duration_s = 86400.0", "duration_s = 864000.0")
+            .replace("output_interval_s = 60.0", "output_interval_s = 1.0");
+    std::fs::write(&file, long + "\n[safety]\nmax_output_rows = 2000000\n").unwrap();
+    let out = dir.join("out");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_ffsim"))
+        .args(["run", file.to_str().unwrap(), "--out", out.to_str().unwrap()])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Wait until rows are being written, then interrupt.
+    let csv = out.join("trajectory.csv");
+    let started = std::time::Instant::now();
+    while std::fs::read_to_string(&csv).map_or(0, |t| t.lines().count()) < 100 {
+        if let Some(status) = child.try_wait().unwrap() {
+            let mut err = String::new();
+            std::io::Read::read_to_string(&mut child.stderr.take().unwrap(), &mut err).unwrap();
+            panic!("the run ended before it could be interrupted: {status}: {err}");
+        }
+        assert!(started.elapsed().as_secs() < 120, "the run never started writing");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    let status = Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
+    assert!(status.success());
+    let output = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(130), "{stderr}");
+    assert!(stderr.contains("interrupted"), "{stderr}");
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    let width = lines[0].split(',').count();
+    assert!(lines.len() > 100);
+    for line in &lines[1..] {
+        assert_eq!(line.split(',').count(), width, "a whole row: {line}");
+        assert!(line.split(',').all(|v| v.parse::<f64>().is_ok()));
+    }
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["status"], "interrupted");
+    assert_eq!(summary["output_rows"].as_u64().unwrap() as usize, lines.len() - 1);
+    assert_eq!(summary["stop"]["kind"], "interrupted");
+}

@@ -10,23 +10,22 @@
 //!
 //! `cargo bench -p ffsim --bench closed_loop`; results in docs/benchmarks.md.
 
+#[path = "../tests/common/mod.rs"]
+mod common;
+
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use ffsim::astro::constants::GM_EARTH;
-use ffsim::gnc::control::sdc::{
-    BodyModel, ChiefMotion, IntegralStates, SdcModel, SdcOptions, TargetRates, TargetState,
-};
-use ffsim::gnc::control::sdre::{Design, SdreController, SdreSettings, SdreWeights};
+use ffsim::gnc::control::{Design, SdreController, SdreSettings, SdreWeights};
+use ffsim::gnc::model::sdc::{BodyModel, IntegralStates, SdcModel, SdcOptions};
+use ffsim::gnc::model::{ActuationModel, ChiefMotion, TargetRates, TargetState};
+use ffsim::scenario::presets::Preset;
 use ffsim::scenario::Scenario;
 use ffsim::sim::run;
 use nalgebra::{DVector, Matrix3, Vector3};
 use std::time::Duration;
 
 fn scenario() -> Scenario {
-    Scenario::from_file(std::path::Path::new(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../scenarios/leo-formation-keeping.toml"
-    )))
-    .expect("the shipped scenario is valid")
+    common::preset(Preset::FormationKeeping, |_| {})
 }
 
 fn one_day(c: &mut Criterion) {
@@ -66,15 +65,7 @@ fn sdre_update(c: &mut Criterion) {
     };
     let settings = SdreSettings {
         design: Design::Sdre,
-        weights: SdreWeights {
-            position_m: 0.1,
-            velocity_m_s: 1e-3,
-            attitude_rad: 0.1f64.to_radians(),
-            rate_rad_s: 0.01f64.to_radians(),
-            integral_time_s: 600.0,
-            force_n: 0.01,
-            torque_n_m: 1e-3,
-        },
+        weights: SdreWeights::for_wrench(0.1, 1e-3, 0.1f64.to_radians(), 0.01f64.to_radians(), 600.0, 0.01, 1e-3),
         update_every: 1,
         delay: false,
         scaling_time_s: 100.0,
@@ -93,9 +84,10 @@ fn sdre_update(c: &mut Criterion) {
             mass: 120.0,
             body: BodyModel { inertia, inertia_inverse: inertia.try_inverse().unwrap() },
             options: SdcOptions { integrals, ..Default::default() },
+            actuation: ActuationModel::ideal_wrench(),
         };
         let n = model.order();
-        let mut controller = SdreController::new(model, settings).unwrap();
+        let mut controller = SdreController::new(model, settings.clone()).unwrap();
         // A slowly varying error state: a few cm and arcminutes, turning.
         let state = |k: u64| {
             let phi = k as f64 * 1e-3;

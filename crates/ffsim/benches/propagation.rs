@@ -4,41 +4,29 @@
 //!
 //! `cargo bench -p ffsim --bench propagation`; results in docs/benchmarks.md.
 
+#[path = "../tests/common/mod.rs"]
+mod common;
+
 use criterion::{black_box, criterion_group, criterion_main, Criterion, Throughput};
 use ffsim::dynamics::integrator::OdeSystem;
+use ffsim::scenario::presets::Preset;
+use ffsim::scenario::schema::{GravityKind, GravitySection, IntegratorSection, MethodKind};
 use ffsim::scenario::Scenario;
 use ffsim::sim::Simulation;
 
 const DAY_S: f64 = 86_400.0;
 const STEP_S: f64 = 1.0;
 
+/// The shipped uncontrolled pair with J2 only, RK4 at 1 s, one output, both
+/// spacecraft tumbling slowly.
 fn scenario() -> Scenario {
-    let text = r#"
-name = "bench"
-epoch_utc = "2026-03-20T12:00:00"
-duration_s = 86400.0
-output_interval_s = 86400.0
-[gravity]
-model = "j2"
-[integrator]
-method = "rk4"
-step_s = 1.0
-[chief.orbit]
-semi_major_axis_km = 7078.1363
-eccentricity = 0.001
-inclination_deg = 98.19
-[chief.spacecraft]
-mass_kg = 150.0
-inertia_kg_m2 = [[12.0, 0.1, 0.0], [0.1, 15.0, 0.0], [0.0, 0.0, 10.0]]
-[chief.attitude]
-angular_velocity_deg_s = [0.1, -0.2, 0.3]
-[[deputy]]
-position_hill_m = [100.0, 0.0, 50.0]
-velocity_hill_m_s = [0.0, -0.212041, 0.0]
-[deputy.attitude]
-angular_velocity_deg_s = [0.5, 0.1, -0.2]
-"#;
-    Scenario::from_toml(text, "bench").expect("benchmark scenario is valid")
+    common::preset(Preset::Pair, |f| {
+        f.output_interval_s = DAY_S;
+        f.gravity = GravitySection { model: GravityKind::J2, degree: None };
+        f.integrator = IntegratorSection { method: MethodKind::Rk4, step_s: Some(STEP_S), ..Default::default() };
+        f.chief.attitude.angular_velocity_deg_s = Some(vec![0.1, -0.2, 0.3]);
+        f.deputies[0].attitude.angular_velocity_deg_s = Some(vec![0.5, 0.1, -0.2]);
+    })
 }
 
 fn one_day_rk4(c: &mut Criterion) {

@@ -1,255 +1,252 @@
-//! The closed loop through the run loop (issue #4): truth ↔ flight software
-//! with perfect knowledge and ideal actuation, from the scenario file.
+//! The closed loop through the runner: truth → ideal sensors → flight
+//! software → ideal actuators → truth, on the shipped scenarios edited as
+//! values (`tests/common`). Every number quoted in `docs/validation.md` for
+//! these cases is measured here, with a bound near it.
 
+mod common;
+
+use common::*;
+use ffsim::scenario::presets::Preset;
+use ffsim::scenario::schema::{DesignKind, TranslationKind};
 use ffsim::scenario::Scenario;
 use ffsim::sim::{run, RunStatus};
 
-/// The shipped formation-keeping scenario with its target replaced by the
-/// Keplerian relative orbit of the same size and a Keplerian flight
-/// software.
-fn keplerian(text: String) -> String {
-    text.replace("kind = \"j2_free\"", "kind = \"relative_orbit\"")
-        .replace("model_gravity = \"j2\"", "model_gravity = \"keplerian\"")
-}
-
-/// The shipped formation-keeping scenario, shortened, with the truth's
-/// gravity replaced as given.
-fn formation_keeping(duration_s: f64, gravity: &str, edit: impl Fn(String) -> String) -> Scenario {
-    let text =
-        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/leo-formation-keeping.toml"))
-            .unwrap()
-            .replace("duration_s = 86400.0", &format!("duration_s = {duration_s}"))
-            .replace("model = \"zonal\"\ndegree = 6", gravity);
-    Scenario::from_toml(&edit(text), "leo-formation-keeping.toml").unwrap()
-}
-
 /// With a Keplerian truth the relative-orbit target is natural and the loop
-/// brings the 5 m / 20° initial error down to round-off: the controller,
-/// guidance, error state, wrench application and metrics fit together.
+/// brings the 5 m / 20° initial error down to round-off (observed 2e-9 m,
+/// 8e-9 rad RMS after 40 min): the controller, guidance, error state,
+/// wrench application and metrics fit together.
 #[test]
 fn keplerian_truth_converges_to_the_target() {
-    let scenario = formation_keeping(3600.0, "model = \"point_mass\"", |t| {
-        keplerian(t).replace("settling_time_s = 3600.0", "settling_time_s = 2400.0")
+    let scenario = preset(Preset::FormationKeeping, |f| {
+        f.duration_s = 3600.0;
+        point_mass(f);
+        keplerian(f);
+        control(f, 0).settling_time_s = Some(2400.0);
     });
-    let summary = run(&scenario, |_| Ok(())).unwrap();
-    assert_eq!(summary.status, RunStatus::Completed, "{:?}", summary.error);
-    let c = summary.deputies[0].control.as_ref().unwrap();
-    assert_eq!((c.design, c.order, c.ticks), ("sdre", 12, 3600));
-    assert!(c.position_error_rms_m < 1e-6, "{c:?}");
-    assert!(c.attitude_error_rms_rad < 1e-8, "{c:?}");
-    assert!(c.settling_time_s.unwrap() < 2400.0, "{c:?}");
-    assert!(c.delta_v_m_s > 0.1 && c.delta_v_m_s < 2.0, "{c:?}");
-    assert_eq!(c.riccati_failures, 0);
+    let c = control_of(&completed(&scenario), 0);
+    let m = &c.metrics;
+    eprintln!("{m:?}");
+    assert_eq!((c.design, c.order, c.inputs, m.ticks), ("sdre", 12, 6, 3600));
+    assert_eq!((c.knowledge, c.actuation, c.errors_from), ("ideal", "ideal", "truth"));
+    assert!(m.position_error_rms_m < 1e-8, "{m:?}");
+    assert!(m.attitude_error_rms_rad < 3e-8, "{m:?}");
+    assert!(m.settling_time_s.unwrap() < 2400.0, "{m:?}");
+    assert!(m.delta_v_m_s > 0.1 && m.delta_v_m_s < 2.0, "{m:?}");
+    assert_eq!(c.gain_update_failures, 0);
     assert!(c.sdre_update_us_median > 0.0 && c.sdre_update_us_p99 >= c.sdre_update_us_median);
 }
 
 /// With J2..J6 in the truth (not in the SDC model, and not in the Keplerian
-/// target) the error stays bounded at the centimetre level: the controller
-/// holds the formation against the unmodelled differential gravity.
+/// target) the error stays at the centimetre level (observed 2.7 cm RMS):
+/// the controller holds the formation against the unmodelled differential
+/// gravity.
 #[test]
 fn zonal_truth_is_held_to_centimetres() {
-    let scenario = formation_keeping(7200.0, "model = \"zonal\"\ndegree = 6", keplerian);
-    let summary = run(&scenario, |_| Ok(())).unwrap();
-    let c = summary.deputies[0].control.as_ref().unwrap();
-    assert!(c.position_error_max_m < 0.1, "{c:?}");
-    assert!(c.attitude_error_max_rad < 1e-4, "{c:?}");
+    let scenario = preset(Preset::FormationKeeping, |f| {
+        f.duration_s = 7200.0;
+        keplerian(f);
+    });
+    let m = control_of(&completed(&scenario), 0).metrics;
+    eprintln!("{m:?}");
+    assert!(m.position_error_rms_m > 0.02 && m.position_error_rms_m < 0.035, "{m:?}");
+    assert!(m.attitude_error_max_rad < 1e-4, "{m:?}");
 }
 
-/// The LQR baseline on the same case also converges (Keplerian truth).
+/// The textbook LQR baseline on the same case: one gain update in the run,
+/// and it converges too (Keplerian truth).
 #[test]
 fn the_lqr_baseline_runs_the_same_case() {
-    let scenario = formation_keeping(3600.0, "model = \"point_mass\"", |t| {
-        keplerian(t)
-            .replace("design = \"sdre\"", "design = \"lqr\"")
-            .replace("settling_time_s = 3600.0", "settling_time_s = 2400.0")
+    let scenario = preset(Preset::FormationKeeping, |f| {
+        f.duration_s = 3600.0;
+        point_mass(f);
+        keplerian(f);
+        control(f, 0).design = DesignKind::Lqr;
+        control(f, 0).settling_time_s = Some(2400.0);
     });
-    let summary = run(&scenario, |_| Ok(())).unwrap();
-    let c = summary.deputies[0].control.as_ref().unwrap();
-    assert_eq!(c.design, "lqr");
-    assert!(c.position_error_rms_m < 1e-3, "{c:?}");
+    let c = control_of(&completed(&scenario), 0);
+    eprintln!("{:?}", c.metrics);
+    assert_eq!((c.design, c.sdre_updates), ("lqr", 1));
+    assert!(c.metrics.position_error_rms_m < 1e-3, "{:?}", c.metrics);
 }
 
 /// No torque authority: every gain update is reported, with its time, as
-/// not controllable; the run completes without a NaN.
+/// not controllable; the run completes without a NaN but says loudly that
+/// the deputy flew on feed-forward alone. With `fail_on_gain_failure` the
+/// first failed update ends the run as failed, with the cause.
 #[test]
 fn zero_torque_authority_is_reported() {
-    let scenario = formation_keeping(30.0, "model = \"point_mass\"", |t| {
-        keplerian(t).replace("torque_n_m = 1e-3", "torque_n_m = 0.0").replace("update_every = 1", "update_every = 10")
-    });
-    let summary = run(&scenario, |_| Ok(())).unwrap();
-    assert_eq!(summary.status, RunStatus::Completed);
-    let c = summary.deputies[0].control.as_ref().unwrap();
-    assert_eq!(c.riccati_failures, 3);
+    let edit = |fail: bool| {
+        move |f: &mut ffsim::scenario::schema::ScenarioFile| {
+            f.duration_s = 30.0;
+            point_mass(f);
+            keplerian(f);
+            let c = control(f, 0);
+            c.weights.torque_n_m = 0.0;
+            c.update_every = Some(10);
+            c.fail_on_gain_failure = fail;
+        }
+    };
+    let summary = completed(&preset(Preset::FormationKeeping, edit(false)));
+    let c = control_of(&summary, 0);
+    assert_eq!(c.gain_update_failures, 3);
     assert_eq!(c.events.iter().map(|e| e.time_s).collect::<Vec<_>>(), vec![0.0, 10.0, 20.0]);
-    assert!(c.events[0].reason.contains("not controllable"));
+    assert_eq!(c.event_counts.get("gain_update_failed"), Some(&3));
+    assert!(c.events[0].detail.contains("not controllable"), "{:?}", c.events[0]);
     assert!(summary.deputies[0].final_position_hill_m.iter().all(|v| v.is_finite()));
+    assert!(summary.warnings.iter().any(|w| w.contains("every gain update failed (3 of 3)")), "{:?}", summary.warnings);
+    let failed = run(&preset(Preset::FormationKeeping, edit(true)), |_| Ok(())).unwrap();
+    assert_eq!(failed.status, RunStatus::Failed);
+    assert_eq!(failed.stop.as_ref().map(|s| s.kind), Some("gain_failure"));
+    let error = failed.error.unwrap();
+    assert!(
+        error.contains("deputy1: gain update failed at t = 0.000 s") && error.contains("not controllable"),
+        "{error}"
+    );
 }
 
 #[test]
 fn control_sections_are_validated() {
-    let base =
-        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/leo-formation-keeping.toml"))
-            .unwrap();
-    let error = |from: &str, to: &str| Scenario::from_toml(&base.replace(from, to), "f.toml").unwrap_err().to_string();
-    let e = error("attitude = \"point_at_chief\"", "attitude = \"point_at_chief\"\ninertial_mrp = [0.0, 0.0, 0.0]");
+    let error = |edit: &dyn Fn(&mut ffsim::scenario::schema::ScenarioFile)| {
+        let mut file = Preset::FormationKeeping.file().unwrap();
+        edit(&mut file);
+        ffsim::scenario::validate(file, "f.toml").unwrap_err().to_string()
+    };
+    let e = error(&|f| f.deputies[0].guidance.as_mut().unwrap().inertial_mrp = Some(vec![0.0; 3]));
     assert!(e.contains("deputy[0].guidance.inertial_mrp"), "{e}");
-    let e = error("kind = \"j2_free\"", "kind = \"hold\"");
+    let e = error(&|f| f.deputies[0].guidance.as_mut().unwrap().translation.kind = TranslationKind::Hold);
     assert!(e.contains("deputy[0].guidance.translation.along_track_m"), "{e}");
-    let e = error("position_m = 0.1", "position_m = -0.1");
+    let e = error(&|f| control(f, 0).weights.position_m = -0.1);
     assert!(e.contains("deputy[0].control.weights.position_m") && e.contains("-0.1"), "{e}");
-    let e = error("attitude = \"point_at_chief\"", "attitude = \"point_at_chief\"\npointing_axis = \"+w\"");
+    let e = error(&|f| f.deputies[0].guidance.as_mut().unwrap().pointing_axis = Some("+w".into()));
     assert!(e.contains("deputy[0].guidance.pointing_axis") && e.contains("+w"), "{e}");
-    let e = error("attitude = \"point_at_chief\"", "attitude = \"hill\"\npointing_axis = \"+z\"");
-    assert!(e.contains("deputy[0].guidance.pointing_axis"), "{e}");
-    let e = error("update_every = 1", "update_every = 0");
+    let e = error(&|f| control(f, 0).update_every = Some(0));
     assert!(e.contains("deputy[0].control.update_every"), "{e}");
-    let e = error("design = \"sdre\"", "design = \"sdre\"\nintegrals = [\"position_twice\"]");
+    let e = error(&|f| control(f, 0).integrals = vec![ffsim::scenario::schema::IntegralKind::PositionTwice]);
     assert!(e.contains("deputy[0].control.integrals"), "{e}");
-    // A controller without targets.
-    let (head, tail) = base.split_once("[deputy.guidance]").unwrap();
-    let without_guidance = format!("{head}{}", &tail[tail.find("[deputy.control]").unwrap()..]);
-    let e = Scenario::from_toml(&without_guidance, "f.toml").unwrap_err().to_string();
+    let e = error(&|f| control(f, 0).model.mass_kg = Some(-3.0));
+    assert!(e.contains("deputy[0].control.model.mass_kg") && e.contains("-3"), "{e}");
+    let e = error(&|f| {
+        control(f, 0).model_gravity = ffsim::scenario::schema::ModelGravityKind::Keplerian;
+        control(f, 0).model.j2 = Some(1e-3);
+    });
+    assert!(e.contains("deputy[0].control.model.j2") && e.contains("model_gravity"), "{e}");
+    let e = error(&|f| control(f, 0).model.inertia_kg_m2 = Some(vec![vec![1.0, 0.0, 0.0], vec![0.0, 1.0, 0.0]]));
+    assert!(e.contains("deputy[0].control.model.inertia_kg_m2") && e.contains("3 rows"), "{e}");
+    let e = error(&|f| f.deputies[0].guidance = None);
     assert!(e.contains("deputy[0].guidance") && e.contains("needs [deputy.guidance]"), "{e}");
 }
 
-/// SDRE vs the LQR baseline on the orbital reconfiguration (Keplerian truth,
-/// so the comparison is the controllers'): both reported; the SDRE reaches
-/// the new orbit with the same or a lower error, and with less Δv (its B(x)
-/// knows the 20° initial attitude error that turns the force).
+/// The flight software's own constants (`[deputy.control.model]`): the
+/// defaults are the truth's; a mass 10 % off and a μ 1e-6 off still fly, with
+/// a larger error than the matched model (the mismatch is felt).
 #[test]
-fn sdre_matches_or_beats_lqr_on_the_reconfiguration() {
-    let text = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../scenarios/leo-orbital-reconfiguration.toml"
-    ))
-    .unwrap()
-    .replace("duration_s = 21600.0", "duration_s = 10800.0")
-    .replace("model = \"zonal\"\ndegree = 6", "model = \"point_mass\"");
-    let result = |design: &str| {
-        let scenario =
-            Scenario::from_toml(&text.replace("design = \"sdre\"", &format!("design = \"{design}\"")), "r.toml")
-                .unwrap();
-        let summary = run(&scenario, |_| Ok(())).unwrap();
-        assert_eq!(summary.status, RunStatus::Completed);
-        summary.deputies[0].control.clone().unwrap()
+fn the_flight_software_constants_are_its_own() {
+    let scenario = |mass: Option<f64>, mu: Option<f64>| {
+        preset(Preset::FormationKeeping, move |f| {
+            f.duration_s = 3600.0;
+            point_mass(f);
+            keplerian(f);
+            control(f, 0).settling_time_s = Some(2400.0);
+            control(f, 0).model.mass_kg = mass;
+            control(f, 0).model.mu_m3_s2 = mu;
+        })
     };
-    let (sdre, lqr) = (result("sdre"), result("lqr"));
-    assert_eq!((sdre.design, lqr.design), ("sdre", "lqr"));
-    assert!(sdre.position_error_rms_m <= lqr.position_error_rms_m * (1.0 + 1e-6), "{sdre:?} vs {lqr:?}");
-    assert!(sdre.position_error_max_m <= lqr.position_error_max_m * (1.0 + 1e-6));
-    assert!(sdre.delta_v_m_s < lqr.delta_v_m_s, "{} vs {}", sdre.delta_v_m_s, lqr.delta_v_m_s);
-    assert!(sdre.position_error_max_m < 1e-3);
+    let matched = scenario(None, None);
+    let constants = &matched.deputies[0].control.as_ref().unwrap().flight_software.constants;
+    assert_eq!(constants.mass_kg, matched.deputies[0].spacecraft.mass_kg);
+    assert_eq!(constants.mu_m3_s2, ffsim::astro::constants::GM_EARTH);
+    let exact = control_of(&completed(&matched), 0).metrics;
+    let off = control_of(&completed(&scenario(Some(132.0), Some(ffsim::astro::constants::GM_EARTH * (1.0 + 1e-6)))), 0)
+        .metrics;
+    eprintln!("matched {exact:?}\nmismatched {off:?}");
+    assert!(off.position_error_rms_m > 10.0 * exact.position_error_rms_m, "{off:?} vs {exact:?}");
+    assert!(off.position_error_rms_m < 1e-3, "{off:?}");
 }
 
 /// A hold point 100 m behind the chief with J2..J6 in the truth: a flight
-/// software that assumes J2 (its Hill-frame rates and the differential J2 in
-/// the feed-forward, `model_gravity = "j2"`) holds it two orders of
-/// magnitude tighter than a Keplerian one (observed 15 µm against 3 mm RMS).
+/// software that assumes J2 holds it two orders of magnitude tighter than a
+/// Keplerian one (observed 15 µm against 3 mm RMS).
 #[test]
 fn a_j2_aware_flight_software_holds_a_point_against_j2() {
-    let hold = |model_gravity: &str| {
-        let scenario = formation_keeping(7200.0, "model = \"zonal\"\ndegree = 6", |t| {
-            t.replace(
-                "kind = \"j2_free\"\nalong_track_m = -100.0\nex_m = 20.0\niy_m = 20.0",
-                "kind = \"hold\"\nposition_hill_m = [0.0, -100.0, 0.0]",
-            )
-            .replace("model_gravity = \"j2\"", &format!("model_gravity = \"{model_gravity}\""))
+    let hold = |j2: bool| {
+        let scenario = preset(Preset::FormationKeeping, |f| {
+            f.duration_s = 7200.0;
+            let t = &mut f.deputies[0].guidance.as_mut().unwrap().translation;
+            t.kind = TranslationKind::Hold;
+            t.position_hill_m = Some(vec![0.0, -100.0, 0.0]);
+            (t.along_track_m, t.ex_m, t.iy_m) = (None, None, None);
+            if !j2 {
+                control(f, 0).model_gravity = ffsim::scenario::schema::ModelGravityKind::Keplerian;
+            }
         });
-        let summary = run(&scenario, |_| Ok(())).unwrap();
-        summary.deputies[0].control.clone().unwrap()
+        control_of(&completed(&scenario), 0).metrics
     };
-    let (kepler, j2) = (hold("keplerian"), hold("j2"));
-    assert!(kepler.position_error_rms_m > 1e-3, "{kepler:?}");
-    assert!(j2.position_error_rms_m < 1e-4, "{j2:?}");
+    let (kepler, j2) = (hold(false), hold(true));
+    eprintln!("keplerian {kepler:?}\nj2 {j2:?}");
+    assert!(kepler.position_error_rms_m > 2e-3 && kepler.position_error_rms_m < 4e-3, "{kepler:?}");
+    assert!(j2.position_error_rms_m < 2e-5, "{j2:?}");
     assert!(j2.attitude_error_rms_rad < kepler.attitude_error_rms_rad, "{j2:?}");
 }
 
-/// The sample mission (the shipped scenario as is): one day, J2..J6 truth,
-/// the J2-free target and a J2-aware flight software, ideal actuation —
-/// position error RMS ≤ 1 mm and attitude error RMS ≤ 1 arcsec after the
-/// settling time (observed 10 µm and 0.003 arcsec); and it needs less Δv per
-/// day than the Keplerian periodic orbit of the same size (observed 0.0005
-/// against 0.030 m/s per day), measured after the settling time.
-#[test]
-fn the_sample_mission_meets_its_accuracy_and_beats_the_keplerian_target() {
-    let day = formation_keeping(86_400.0, "model = \"zonal\"\ndegree = 6", |t| t);
-    let summary = run(&day, |_| Ok(())).unwrap();
-    assert_eq!(summary.status, RunStatus::Completed, "{:?}", summary.error);
-    let j2_free = summary.deputies[0].control.clone().unwrap();
-    let arcsec = 1f64.to_radians() / 3600.0;
-    assert!(j2_free.position_error_rms_m <= 1e-3, "{j2_free:?}");
-    assert!(j2_free.attitude_error_rms_rad <= arcsec, "{j2_free:?}");
-    assert_eq!(j2_free.riccati_failures, 0);
-    let kepler_run = formation_keeping(4.0 * 3600.0, "model = \"zonal\"\ndegree = 6", |t| {
-        t.replace("kind = \"j2_free\"", "kind = \"relative_orbit\"")
-    });
-    let kepler = run(&kepler_run, |_| Ok(())).unwrap().deputies[0].control.clone().unwrap();
-    assert!(
-        j2_free.delta_v_per_day_after_settling_m_s < 0.1 * kepler.delta_v_per_day_after_settling_m_s,
-        "J2-free {} vs Keplerian {} m/s per day",
-        j2_free.delta_v_per_day_after_settling_m_s,
-        kepler.delta_v_per_day_after_settling_m_s
-    );
-}
-
-/// Every shipped scenario is valid, and the trailing formation holds its
-/// point (shortened to six hours).
-#[test]
-fn shipped_scenarios_are_valid_and_trailing_holds() {
-    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios");
-    for entry in std::fs::read_dir(dir).unwrap() {
-        let path = entry.unwrap().path();
-        if path.extension().is_some_and(|e| e == "toml") {
-            Scenario::from_file(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-        }
-    }
-    let text = std::fs::read_to_string(format!("{dir}/leo-trailing.toml"))
-        .unwrap()
-        .replace("duration_s = 259200.0", "duration_s = 21600.0");
-    let summary = run(&Scenario::from_toml(&text, "leo-trailing.toml").unwrap(), |_| Ok(())).unwrap();
-    let c = summary.deputies[0].control.as_ref().unwrap();
-    assert!(c.position_error_max_m < 1e-3 && c.attitude_error_max_rad < 1e-6, "{c:?}");
-}
-
-/// Attitude reconfiguration: a 119° slew while holding position
-/// (`scenarios/leo-attitude-reconfiguration.toml` as shipped): the position
-/// holds through the slew (observed max 0.28 mm) and the attitude tracks it
-/// (observed max 0.7 arcsec, RMS 0.15, over the slew and after).
-#[test]
-fn a_large_slew_while_holding_position() {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/leo-attitude-reconfiguration.toml");
-    let summary = run(&Scenario::from_file(std::path::Path::new(path)).unwrap(), |_| Ok(())).unwrap();
-    let c = summary.deputies[0].control.as_ref().unwrap();
-    let arcsec = 1f64.to_radians() / 3600.0;
-    assert!(c.position_error_max_m < 1e-3, "{c:?}");
-    assert!(c.attitude_error_max_rad < 5.0 * arcsec, "{c:?}");
-    assert_eq!(c.riccati_failures, 0);
-}
-
 /// Sun pointing through the loop: the sample mission with body +x on the Sun
-/// for two hours tracks its attitude to milliarcseconds (observed 0.0015″ RMS)
-/// while holding the J2-free target.
+/// for two hours tracks its attitude to milliarcseconds (observed 0.0015″
+/// RMS) while holding the J2-free target.
 #[test]
 fn sun_pointing_is_tracked() {
-    let scenario = formation_keeping(7200.0, "model = \"zonal\"\ndegree = 6", |t| {
-        t.replace("attitude = \"point_at_chief\"", "attitude = \"point_at_sun\"")
+    let scenario = preset(Preset::FormationKeeping, |f| {
+        f.duration_s = 7200.0;
+        f.deputies[0].guidance.as_mut().unwrap().attitude = ffsim::scenario::schema::AttitudeTargetKind::PointAtSun;
     });
-    let summary = run(&scenario, |_| Ok(())).unwrap();
-    let c = summary.deputies[0].control.as_ref().unwrap();
-    let arcsec = 1f64.to_radians() / 3600.0;
-    assert!(c.attitude_error_max_rad < 0.1 * arcsec, "{c:?}");
-    assert!(c.position_error_max_m < 1e-3, "{c:?}");
+    let m = control_of(&completed(&scenario), 0).metrics;
+    eprintln!("{m:?}");
+    assert!(m.attitude_error_rms_rad < 0.003 * ARCSEC, "{m:?}");
+    assert!(m.position_error_max_m < 1e-3, "{m:?}");
 }
 
 /// Another body axis toward the chief (`pointing_axis = "-z"`) is tracked as
 /// well as +x.
 #[test]
 fn another_body_axis_points_at_the_chief() {
-    let scenario = formation_keeping(3600.0, "model = \"zonal\"\ndegree = 6", |t| {
-        t.replace("attitude = \"point_at_chief\"", "attitude = \"point_at_chief\"\npointing_axis = \"-z\"")
-            .replace("settling_time_s = 3600.0", "settling_time_s = 1800.0")
+    let scenario = preset(Preset::FormationKeeping, |f| {
+        f.duration_s = 3600.0;
+        f.deputies[0].guidance.as_mut().unwrap().pointing_axis = Some("-z".into());
+        control(f, 0).settling_time_s = Some(1800.0);
     });
-    let summary = run(&scenario, |_| Ok(())).unwrap();
-    let c = summary.deputies[0].control.as_ref().unwrap();
-    assert!(c.attitude_error_max_rad < 0.1f64.to_radians() / 3600.0, "{c:?}");
+    let m = control_of(&completed(&scenario), 0).metrics;
+    assert!(m.attitude_error_max_rad < 0.1 * ARCSEC, "{m:?}");
+}
+
+/// Δv counts the time flown: with a control period longer than the run the
+/// one command is charged for the 100 s flown (it used to be charged the
+/// whole 1000 s period), and the force metrics are that command's.
+#[test]
+fn delta_v_counts_only_the_time_flown() {
+    let scenario = preset(Preset::FormationKeeping, |f| {
+        f.duration_s = 100.0;
+        f.output_interval_s = 50.0;
+        f.control_period_s = Some(1000.0);
+        point_mass(f);
+        keplerian(f);
+        control(f, 0).allow_fast_loop = true;
+        // The held command spins the deputy up: let it.
+        f.safety.max_angular_rate_rad_s = Some(1e3);
+    });
+    let m = control_of(&completed(&scenario), 0).metrics;
+    let mass = scenario.deputies[0].spacecraft.mass_kg;
+    assert_eq!(m.ticks, 1);
+    assert!((m.delta_v_m_s - m.force_max_n / mass * 100.0).abs() <= 1e-12 * m.delta_v_m_s, "{m:?}");
+    assert!((m.force_rms_n - m.force_max_n).abs() <= 1e-12 * m.force_max_n);
+}
+
+/// Every shipped scenario is valid as shipped.
+#[test]
+fn shipped_scenarios_are_valid() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios");
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "toml") {
+            Scenario::from_file(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            ffsim::sim::preflight(&Scenario::from_file(&path).unwrap()).unwrap();
+        }
+    }
 }

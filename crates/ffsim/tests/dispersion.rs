@@ -3,86 +3,69 @@
 //! axis, rates up to 1 deg/s per axis, about the target at the epoch; zonal
 //! J2..J6 truth, the J2-free target, SDRE at 1 Hz, perfect knowledge, ideal
 //! actuation. Every case must settle (position within 1 mm and attitude
-//! within 0.01°) and stay settled; the worst settling time is printed. Two threads; about 8 s in the test profile.
+//! within 0.01°) and stay settled; the worst settling time (975 s) is
+//! asserted near. Seeded (`ffsim::random`), two threads.
+
+mod common;
 
 use ffsim::astro::constants::GM_EARTH;
-use ffsim::astro::rotation::Mrp;
-use ffsim::gnc::guidance::ChiefState;
-use ffsim::scenario::{AttitudeReference, Scenario};
+use ffsim::astro::rotation::{Dcm, Mrp};
+use ffsim::gnc::guidance::Guidance;
+use ffsim::gnc::model::ChiefState;
+use ffsim::random::SeededRng;
+use ffsim::scenario::presets::Preset;
+use ffsim::scenario::schema::{AttitudeReferenceKind, ScenarioFile};
+use ffsim::scenario::{validate, Scenario};
 use ffsim::sim::{run, RunStatus};
 use nalgebra::{Matrix3, Vector3};
 
 const CASES: usize = 200;
 const DURATION_S: f64 = 2000.0;
 
-/// xorshift64*, uniform in [−1, 1): seeded, so the cases are reproducible.
-struct Rng(u64);
-
-impl Rng {
-    fn uniform(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        let bits = self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11;
-        2.0 * (bits as f64 / (1u64 << 53) as f64) - 1.0
-    }
-
-    fn vector(&mut self) -> Vector3<f64> {
-        Vector3::new(self.uniform(), self.uniform(), self.uniform())
-    }
+fn base() -> ScenarioFile {
+    common::preset_file(Preset::FormationKeeping, |f| {
+        f.duration_s = DURATION_S;
+        f.output_interval_s = DURATION_S;
+        let c = common::control(f, 0);
+        c.settling_time_s = Some(1500.0);
+        c.settle_position_m = Some(0.001);
+        c.settle_attitude_deg = Some(0.01);
+    })
 }
 
-fn base() -> Scenario {
-    let text =
-        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/leo-formation-keeping.toml"))
-            .unwrap()
-            .replace("duration_s = 86400.0", &format!("duration_s = {DURATION_S}"))
-            .replace("output_interval_s = 60.0", &format!("output_interval_s = {DURATION_S}"))
-            .replace(
-                "settling_time_s = 3600.0",
-                "settling_time_s = 1500.0\nsettle_position_m = 0.001\nsettle_attitude_deg = 0.01",
-            );
-    let scenario = Scenario::from_toml(&text, "leo-formation-keeping.toml").unwrap();
-    // Start the J2-free target once (its shooting correction): every case
-    // clones it.
-    let (position, velocity) = scenario.chief.elements.to_cartesian(GM_EARTH).unwrap();
-    let guidance = &scenario.deputies[0].control.as_ref().unwrap().guidance;
-    guidance.evaluate(0.0, &ChiefState::keplerian(GM_EARTH, position, velocity)).unwrap();
-    scenario
-}
-
-/// The scenario with deputy 0 started at the target plus the given errors.
-fn dispersed(base: &Scenario, e_p: Vector3<f64>, axis: Vector3<f64>, angle: f64, e_w: Vector3<f64>) -> Scenario {
-    let mut s = base.clone();
-    let (position, velocity) = s.chief.elements.to_cartesian(GM_EARTH).unwrap();
-    let chief = ChiefState::keplerian(GM_EARTH, position, velocity);
-    let guidance = &s.deputies[0].control.as_ref().unwrap().guidance;
-    let (target, _) = guidance.evaluate(0.0, &chief).unwrap();
-    let hill = chief.hill_frame().unwrap();
+/// The base scenario with deputy 0 started at the target plus the given
+/// errors (position, attitude about `axis` by `angle`, rate).
+fn dispersed(base: &ScenarioFile, e_p: Vector3<f64>, axis: Vector3<f64>, angle: f64, e_w: Vector3<f64>) -> Scenario {
+    let plain = validate(base.clone(), "leo-formation-keeping.toml").unwrap();
+    let (position, velocity) = plain.chief.elements.to_cartesian(GM_EARTH).unwrap();
+    let chief = ChiefState::keplerian(GM_EARTH, position, velocity).view().unwrap();
+    let config = &plain.deputies[0].control.as_ref().unwrap().flight_software.guidance;
+    let target = Guidance::new(config).evaluate(0.0, &chief).unwrap();
     // [BT] for the error rotation, [BH] = [BT][TH]; rates relative to H.
     let bt = *Mrp::from_vector(axis.normalize() * (angle / 4.0).tan()).to_dcm().matrix();
     let th: Matrix3<f64> = target.hill_from_target.transpose();
     let bh = bt * th;
-    let omega_th = target.rates.omega - th * hill.angular_velocity_hill;
-    let deputy = &mut s.deputies[0];
-    deputy.position_hill_m = target.position + e_p;
-    deputy.velocity_hill_m_s = target.velocity;
-    deputy.attitude.reference = AttitudeReference::Hill;
-    deputy.attitude.mrp = Mrp::from_dcm(&ffsim::astro::rotation::Dcm::from_matrix_unchecked(bh));
-    deputy.attitude.angular_velocity_body = bt * omega_th + e_w;
-    s
+    let omega_th = target.rates.omega - th * chief.hill.angular_velocity_hill;
+    let mut file = base.clone();
+    let deputy = &mut file.deputies[0];
+    deputy.position_hill_m = (target.position + e_p).as_slice().to_vec();
+    deputy.velocity_hill_m_s = target.velocity.as_slice().to_vec();
+    deputy.attitude.reference = AttitudeReferenceKind::Hill;
+    deputy.attitude.mrp = Some(Mrp::from_dcm(&Dcm::from_matrix_unchecked(bh)).vector().as_slice().to_vec());
+    deputy.attitude.angular_velocity_deg_s = Some((bt * omega_th + e_w).map(f64::to_degrees).as_slice().to_vec());
+    validate(file, "leo-formation-keeping.toml").unwrap()
 }
 
 #[test]
 fn every_dispersed_case_settles() {
     let base = base();
-    let mut rng = Rng(0x5eed_0fd1_5e75_1234);
+    let mut rng = SeededRng::new(0x5eed_0fd1_5e75_1234);
     let cases: Vec<_> = (0..CASES)
         .map(|_| {
-            let e_p = rng.vector() * 10.0;
-            let axis = rng.vector();
-            let angle = (rng.uniform() * 0.5 + 0.5) * 30f64.to_radians();
-            let e_w = rng.vector() * 1f64.to_radians();
+            let e_p = rng.vector(10.0);
+            let axis = rng.vector(1.0);
+            let angle = (rng.symmetric() * 0.5 + 0.5) * 30f64.to_radians();
+            let e_w = rng.vector(1f64.to_radians());
             dispersed(&base, e_p, axis, angle, e_w)
         })
         .collect();
@@ -96,16 +79,11 @@ fn every_dispersed_case_settles() {
                         .iter()
                         .enumerate()
                         .map(|(i, s)| {
-                            let summary = run(s, |_| Ok(())).unwrap();
-                            assert_eq!(
-                                summary.status,
-                                RunStatus::Completed,
-                                "case {}: {:?}",
-                                half * CASES / 2 + i,
-                                summary.error
-                            );
-                            let c = summary.deputies[0].control.as_ref().unwrap();
-                            (half * CASES / 2 + i, c.settling_time_s, c.position_error_max_m, c.attitude_error_max_rad)
+                            let case = half * CASES / 2 + i;
+                            let summary = run(s, |_| Ok(())).unwrap_or_else(|e| panic!("case {case}: {e}"));
+                            assert_eq!(summary.status, RunStatus::Completed, "case {case}: {:?}", summary.error);
+                            let m = summary.deputies[0].control.as_ref().unwrap().metrics;
+                            (case, m.settling_time_s, m.position_error_max_m, m.attitude_error_max_rad)
                         })
                         .collect::<Vec<_>>()
                 })
@@ -118,10 +96,10 @@ fn every_dispersed_case_settles() {
         let t = settled.unwrap_or_else(|| {
             panic!("case {case} did not settle: max errors {position_max:e} m, {attitude_max:e} rad")
         });
-        assert!(t < 1500.0, "case {case} settled only at {t} s");
         if t > worst.1 {
             worst = (*case, t);
         }
     }
     println!("{CASES} dispersed cases settled; worst settling time {:.0} s (case {})", worst.1, worst.0);
+    assert!(worst.1 > 900.0 && worst.1 < 1050.0, "worst settling time {} s", worst.1);
 }

@@ -106,9 +106,38 @@ pub fn solve_care_warm(
 }
 
 /// State for a sequence of warm-started solves of one size: the reference
-/// Schur form carried from call to call, and buffers, so that an update that
-/// needs no new Schur form allocates nothing but its result (the input checks
-/// and a fallback to the direct method do allocate).
+/// Schur form carried from call to call, and buffers.
+///
+/// **Allocation.** [`WarmCare::new`] allocates every buffer. After the first
+/// call at a given n, an update by [`WarmCare::solve_in_place`] or
+/// [`WarmCare::solve_into`] allocates nothing as long as it needs no fallback
+/// to the direct method (`Diagnostics::method` is `NewtonKleinman`), whether
+/// it reuses the reference Schur form or computes a new one (none yet, a slow
+/// chord step, or at the result), and whether Q is the same as last time or
+/// not. What does allocate: a change of n (the state is rebuilt), an error
+/// (its message, for most kinds), a fallback to
+/// [`crate::care::solve_care_g`] (the direct solver allocates its buffers and
+/// its result, and the Schur or Lyapunov failure that leads to it may format
+/// a message), and [`WarmCare::solve`], which returns X in a new matrix (one
+/// allocation per call). `tests/allocation.rs` checks this with a counting
+/// allocator.
+///
+/// ```
+/// use nalgebra::DMatrix;
+/// use riccati::newton::{NewtonOptions, WarmCare};
+///
+/// // ẋ = u, cost ∫ x² + u²: X = 1.
+/// let (a, g, q) = (DMatrix::zeros(1, 1), DMatrix::identity(1, 1), DMatrix::identity(1, 1));
+/// let mut state = WarmCare::new(1);
+/// let mut x = DMatrix::from_element(1, 1, 2.0); // any stabilising start
+/// for _ in 0..3 {
+///     // The SDRE loop: each tick starts from the previous tick's X, in place.
+///     let diagnostics = state.solve_in_place(&a, &g, &q, &mut x, &NewtonOptions::default())?;
+///     assert!(diagnostics.residual < 1e-15);
+/// }
+/// assert!((x[(0, 0)] - 1.0).abs() < 1e-15);
+/// # Ok::<(), riccati::RiccatiError>(())
+/// ```
 #[derive(Debug, Clone)]
 pub struct WarmCare {
     /// Schur form `U T Uᵀ` of the reference closed loop, if any.
@@ -148,14 +177,15 @@ struct Outcome {
 }
 
 impl WarmCare {
-    /// State for n×n problems, with no reference yet.
+    /// State for n×n problems, with no reference yet: every buffer the
+    /// updates need, allocated once.
     pub fn new(n: usize) -> Self {
         let z = || DMatrix::zeros(n, n);
         Self {
             reference: RealSchur { q: z(), t: z() },
             has_reference: false,
             reference_ut: z(),
-            prepared: Prepared::default(),
+            prepared: Prepared::with_capacity(n),
             blocks: Vec::with_capacity(n),
             schur_work: SchurWorkspace::new(n),
             q_seen: z(),
@@ -178,7 +208,9 @@ impl WarmCare {
         self.has_reference = false;
     }
 
-    /// [`solve_care_warm`] with this state (reset if n changed).
+    /// [`solve_care_warm`] with this state (reset if n changed); X in a new
+    /// matrix (one allocation per call: the loop should use
+    /// [`WarmCare::solve_in_place`] or [`WarmCare::solve_into`]).
     pub fn solve(
         &mut self,
         a: &DMatrix<f64>,
@@ -187,6 +219,57 @@ impl WarmCare {
         x0: &DMatrix<f64>,
         options: &NewtonOptions,
     ) -> Result<CareSolution, RiccatiError> {
+        let mut x = DMatrix::zeros(0, 0);
+        let diagnostics = self.solve_into(a, g, q, x0, options, &mut x)?;
+        Ok(CareSolution { x, diagnostics })
+    }
+
+    /// [`WarmCare::solve`] with X written into `x_out`, allocation-free in the
+    /// steady state (see [`WarmCare`]): `x_out` is resized to n×n only if its
+    /// shape is wrong, and replaced by the direct solver's matrix after a
+    /// fallback. `x0` is read (copied in) before `x_out` is written, and
+    /// `x_out` only on success: on error it is left unchanged. To start from
+    /// the previous result use [`WarmCare::solve_in_place`], or keep two
+    /// buffers and `std::mem::swap` them after each call (no copy either way).
+    pub fn solve_into(
+        &mut self,
+        a: &DMatrix<f64>,
+        g: &DMatrix<f64>,
+        q: &DMatrix<f64>,
+        x0: &DMatrix<f64>,
+        options: &NewtonOptions,
+        x_out: &mut DMatrix<f64>,
+    ) -> Result<Diagnostics, RiccatiError> {
+        self.load(a, g, q, x0)?;
+        self.finish(a, g, q, options, x_out)
+    }
+
+    /// The SDRE loop's update: `x` holds the start X0 on entry (n×n, finite)
+    /// and X on success (after a fallback, the direct solver's matrix); on
+    /// error it is left unchanged. The same results, bit for bit, as
+    /// [`WarmCare::solve`] from that X0, and allocation-free in the steady
+    /// state (see [`WarmCare`]).
+    pub fn solve_in_place(
+        &mut self,
+        a: &DMatrix<f64>,
+        g: &DMatrix<f64>,
+        q: &DMatrix<f64>,
+        x: &mut DMatrix<f64>,
+        options: &NewtonOptions,
+    ) -> Result<Diagnostics, RiccatiError> {
+        self.load(a, g, q, x)?;
+        self.finish(a, g, q, options, x)
+    }
+
+    /// Input checks (the state is rebuilt if n changed) and the start X0 into
+    /// `tmp2`, where [`WarmCare::iterate`] expects it.
+    fn load(
+        &mut self,
+        a: &DMatrix<f64>,
+        g: &DMatrix<f64>,
+        q: &DMatrix<f64>,
+        x0: &DMatrix<f64>,
+    ) -> Result<(), RiccatiError> {
         if self.at.nrows() != a.nrows() {
             *self = Self::new(a.nrows());
         }
@@ -195,48 +278,64 @@ impl WarmCare {
         let same_q = self.q_checked && q.shape() == self.q_seen.shape() && q.as_slice() == self.q_seen.as_slice();
         check_square_inputs(a, g, q, !same_q, GOrigin::Given, &mut self.tmp)?;
         if !same_q {
-            self.q_seen.clone_from(q);
+            // Q is n×n (checked), as is `q_seen`: a copy, no allocation.
+            self.q_seen.copy_from(q);
             self.q_checked = true;
             self.qt_current = false;
         }
         if x0.nrows() != a.nrows() || x0.ncols() != a.nrows() || !x0.as_slice().iter().all(|v| v.is_finite()) {
             return Err(RiccatiError::DimensionMismatch("the warm start X0 must be a finite n×n matrix".into()));
         }
-        if a.nrows() == 0 {
-            return fallback(a, g, q);
-        }
-        match self.iterate(a, g, q, x0, options) {
-            Some(outcome) => Ok(CareSolution {
-                x: self.tmp2.clone(),
-                diagnostics: Diagnostics {
+        self.tmp2.copy_from(x0);
+        Ok(())
+    }
+
+    /// The update from the start in `tmp2`, X into `x_out` (the direct
+    /// method's, moved in, after a fallback).
+    fn finish(
+        &mut self,
+        a: &DMatrix<f64>,
+        g: &DMatrix<f64>,
+        q: &DMatrix<f64>,
+        options: &NewtonOptions,
+        x_out: &mut DMatrix<f64>,
+    ) -> Result<Diagnostics, RiccatiError> {
+        let n = a.nrows();
+        if n > 0 {
+            if let Some(outcome) = self.iterate(a, g, q, options) {
+                if x_out.shape() == (n, n) {
+                    x_out.copy_from(&self.tmp2);
+                } else {
+                    *x_out = self.tmp2.clone();
+                }
+                return Ok(Diagnostics {
                     residual: outcome.residual,
                     closed_loop_abscissa: outcome.abscissa,
                     abscissa_drift: outcome.drift,
                     iterations: outcome.iterations,
                     refinement_steps: 0,
                     method: Method::NewtonKleinman,
-                },
-            }),
-            None => {
-                self.has_reference = false;
-                fallback(a, g, q)
+                });
             }
+            self.has_reference = false;
         }
+        let solution = fallback(a, g, q)?;
+        *x_out = solution.x;
+        Ok(solution.diagnostics)
     }
 
-    /// The iteration; `None` when it cannot continue (start not stabilising,
-    /// singular Lyapunov equation, no convergence).
+    /// The iteration from the start X0 in `tmp2` (n ≥ 1), the result in
+    /// `tmp2`; `None` when it cannot continue (start not stabilising, singular
+    /// Lyapunov equation, no convergence).
     fn iterate(
         &mut self,
         a: &DMatrix<f64>,
         g: &DMatrix<f64>,
         q: &DMatrix<f64>,
-        x0: &DMatrix<f64>,
         options: &NewtonOptions,
     ) -> Option<Outcome> {
         let (a_norm, g_norm, q_norm) = (frobenius(a), frobenius(g), frobenius(q));
-        // X̃ in the reference's coordinates (a new reference at x0 if none).
-        self.tmp2.copy_from(x0);
+        // X̃ in the reference's coordinates (a new reference at X0 if none).
         symmetrize(&mut self.tmp2);
         let mut fresh = !self.has_reference;
         if fresh {

@@ -48,6 +48,13 @@ pub(crate) struct Prepared {
 }
 
 impl Prepared {
+    /// Storage for every T of order n, whatever its blocks: after this (or
+    /// after the first [`Prepared::prepare`] at order n) preparing allocates
+    /// nothing.
+    pub(crate) fn with_capacity(n: usize) -> Self {
+        Self { tt: DMatrix::zeros(n, n), blocks: Vec::with_capacity(n), inverses: Vec::with_capacity(max_pairs(n)) }
+    }
+
     /// Prepare for T with the given diagonal blocks, for a single solve: Tᵀ
     /// and the blocks only; [`solve_symmetric`] then solves each block
     /// system as it comes (one elimination each, cheaper than an inverse).
@@ -58,6 +65,9 @@ impl Prepared {
         }
         t.transpose_to(&mut self.tt);
         self.blocks.clear();
+        // Room for n blocks at once, not just these: a T of the same order
+        // with more (real) blocks must not grow the vector again.
+        self.blocks.reserve(n);
         self.blocks.extend_from_slice(blocks);
         self.inverses.clear();
     }
@@ -68,6 +78,9 @@ impl Prepared {
     pub(crate) fn prepare(&mut self, t: &DMatrix<f64>, blocks: &[(usize, usize)]) -> Result<(), ()> {
         self.prepare_once(t, blocks);
         let n = t.nrows();
+        // As many pairs as n 1×1 blocks have: grown once per order, whatever
+        // the number of complex pairs of this T.
+        self.inverses.reserve(max_pairs(n));
         let ts = t.as_slice();
         for (li, &(ls, q)) in blocks.iter().enumerate() {
             for &(ks, p) in &blocks[li..] {
@@ -96,6 +109,11 @@ impl Prepared {
         }
         Ok(())
     }
+}
+
+/// Block pairs (k, l), k ≥ l, of an order-n T with n 1×1 blocks (the most).
+fn max_pairs(n: usize) -> usize {
+    n * (n + 1) / 2
 }
 
 /// Solves `TᵀY + YT = C` in place for symmetric C (`y` holds C on entry,
@@ -382,6 +400,43 @@ mod tests {
             // SAFETY: AVX2 checked above.
             unsafe { symmetric_avx2(n, schur.t.as_slice(), &prepared, y.as_mut_slice()) }.unwrap();
             assert!(x.iter().zip(y.iter()).all(|(p, q)| p.to_bits() == q.to_bits()), "n = {n}");
+        }
+    }
+
+    /// Preparing a T of the same order again reuses the storage, whatever its
+    /// blocks: from complex pairs only (few block pairs) to real eigenvalues
+    /// only (the most).
+    #[test]
+    fn preparing_again_at_the_same_order_does_not_grow_the_storage() {
+        let n = 10;
+        let mut pairs = DMatrix::zeros(n, n);
+        for i in (0..n).step_by(2) {
+            pairs[(i, i)] = -1.0 - i as f64;
+            pairs[(i + 1, i + 1)] = -1.0 - i as f64;
+            pairs[(i, i + 1)] = 2.0;
+            pairs[(i + 1, i)] = -3.0;
+        }
+        let real = DMatrix::from_fn(n, n, |i, j| {
+            if i == j {
+                -1.0 - i as f64
+            } else if j > i {
+                0.5
+            } else {
+                0.0
+            }
+        });
+        for mut prepared in [Prepared::default(), Prepared::with_capacity(n)] {
+            let schur = RealSchur { q: DMatrix::identity(n, n), t: pairs.clone() };
+            prepared.prepare(&schur.t, &schur.blocks()).unwrap();
+            let storage = |p: &Prepared| {
+                (p.tt.as_ptr(), p.blocks.as_ptr(), p.blocks.capacity(), p.inverses.as_ptr(), p.inverses.capacity())
+            };
+            let before = storage(&prepared);
+            let schur = RealSchur { q: DMatrix::identity(n, n), t: real.clone() };
+            assert_eq!(schur.blocks().len(), n);
+            prepared.prepare(&schur.t, &schur.blocks()).unwrap();
+            assert_eq!(prepared.inverses.len(), max_pairs(n));
+            assert_eq!(storage(&prepared), before);
         }
     }
 

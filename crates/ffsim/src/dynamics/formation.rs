@@ -6,7 +6,8 @@
 //!   model itself ([`ForceModel::differential_acceleration_eci`]) so the
 //!   central term loses no digits.
 //! - Every spacecraft: quaternion kinematics and Euler's equation with the
-//!   sum of the torque models; mass as a state (ṁ = 0 until thrusters exist).
+//!   sum of the torque models; mass as a state, ṁ the sum of the force
+//!   models' mass rates ([`ForceModel::mass_rate`]; none yet).
 //! - Control: a wrench (force and torque in body axes, held constant between
 //!   control ticks, [`FormationDynamics::set_wrench`]) on any spacecraft. The
 //!   force turns with the spacecraft's own attitude within a step,
@@ -152,6 +153,17 @@ impl FormationDynamics {
         }
     }
 
+    /// Push onto `out` every force and torque model's discontinuities in
+    /// (`t0_s`, `t1_s`] (the runner's integration boundaries).
+    pub fn switching_times(&self, t0_s: f64, t1_s: f64, out: &mut Vec<f64>) {
+        for force in &self.forces {
+            force.switching_times(t0_s, t1_s, out);
+        }
+        for torque in &self.torques {
+            torque.switching_times(t0_s, t1_s, out);
+        }
+    }
+
     /// Total acceleration of the chief, ECI, m/s².
     pub fn chief_acceleration(&self, t: f64, y: &[f64]) -> Result<Vector3<f64>, DerivativeError> {
         let state = self.spacecraft_state(t, y, 0);
@@ -191,7 +203,9 @@ impl OdeSystem for FormationDynamics {
             let own = SpacecraftTruth::read(y, index);
             let state = if index == 0 { chief_state } else { self.spacecraft_state(t, y, index) };
             let mut acceleration = Vector3::zeros();
+            let mut mass_rate = 0.0;
             for force in &self.forces {
+                mass_rate += force.mass_rate(&state);
                 let a = if index == 0 {
                     force.acceleration_eci(&state)
                 } else {
@@ -211,7 +225,7 @@ impl OdeSystem for FormationDynamics {
             d[VEL..VEL + 3].copy_from_slice(acceleration.as_slice());
             d[QUAT..QUAT + 4].copy_from_slice(q_dot.as_slice());
             d[RATE..RATE + 3].copy_from_slice(omega_dot.as_slice());
-            d[MASS] = 0.0;
+            d[MASS] = mass_rate;
         }
         Ok(())
     }

@@ -18,7 +18,11 @@ pub fn angular_acceleration(
 
 /// Why an inertia matrix is unusable.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum InertiaError {
+    /// An entry is NaN or infinite.
+    #[error("inertia matrix has a non-finite entry")]
+    NotFinite,
     /// Not symmetric to 1e-9 relative.
     #[error("inertia matrix is not symmetric")]
     NotSymmetric,
@@ -30,13 +34,22 @@ pub enum InertiaError {
     NotPhysical([f64; 3]),
 }
 
-/// Check an inertia matrix and return its inverse.
+/// Check an inertia matrix and return its inverse. The checks run on the
+/// matrix divided by its largest entry, so a huge or tiny (but finite)
+/// inertia is judged on its shape, not lost to overflow.
 pub fn validate_inertia(inertia: &Matrix3<f64>) -> Result<Matrix3<f64>, InertiaError> {
-    let scale = inertia.norm();
-    if !scale.is_finite() || (inertia - inertia.transpose()).norm() > 1e-9 * scale {
+    if !inertia.iter().all(|v| v.is_finite()) {
+        return Err(InertiaError::NotFinite);
+    }
+    let scale = inertia.amax();
+    if scale == 0.0 {
+        return Err(InertiaError::NotPositiveDefinite([0.0; 3]));
+    }
+    let unit = inertia / scale;
+    if (unit - unit.transpose()).amax() > 1e-9 {
         return Err(InertiaError::NotSymmetric);
     }
-    let eig = inertia.symmetric_eigenvalues();
+    let eig = unit.symmetric_eigenvalues() * scale;
     let mut moments = [eig[0], eig[1], eig[2]];
     moments.sort_by(f64::total_cmp);
     if moments[0] <= 0.0 {
@@ -45,7 +58,10 @@ pub fn validate_inertia(inertia: &Matrix3<f64>) -> Result<Matrix3<f64>, InertiaE
     if moments[0] + moments[1] < moments[2] * (1.0 - 1e-12) {
         return Err(InertiaError::NotPhysical(moments));
     }
-    inertia.try_inverse().ok_or(InertiaError::NotPositiveDefinite(moments))
+    unit.try_inverse()
+        .map(|inverse| inverse / scale)
+        .filter(|inverse| inverse.iter().all(|v| v.is_finite()))
+        .ok_or(InertiaError::NotPositiveDefinite(moments))
 }
 
 #[cfg(test)]
@@ -67,6 +83,17 @@ mod tests {
             Err(InertiaError::NotPhysical(_))
         ));
         assert!(validate_inertia(&Matrix3::from_diagonal(&Vector3::new(10.0, 12.0, 15.0))).is_ok());
+        // A huge (or tiny) inertia is judged on its shape, not lost to
+        // overflow (it used to be called "not symmetric").
+        assert!(validate_inertia(&Matrix3::from_diagonal(&Vector3::new(1e300, 1.2e300, 1.5e300))).is_ok());
+        assert!(validate_inertia(&Matrix3::from_diagonal(&Vector3::new(1e-300, 1.2e-300, 1.5e-300))).is_ok());
+        assert!(matches!(
+            validate_inertia(&Matrix3::from_diagonal(&Vector3::new(1e300, 1e300, 5e300))),
+            Err(InertiaError::NotPhysical(_))
+        ));
+        let mut nan = Matrix3::identity();
+        nan[(0, 1)] = f64::NAN;
+        assert_eq!(validate_inertia(&nan), Err(InertiaError::NotFinite));
     }
 
     #[test]

@@ -2,7 +2,11 @@
 //!
 //! Every perturbation implements one trait, [`ForceModel`] or
 //! [`TorqueModel`]; the equations of motion sum them and know nothing about
-//! the physics inside (the Orekit `ForceModel` pattern, CONVENTIONS.md).
+//! the physics inside (the Orekit `ForceModel` pattern, CONVENTIONS.md). A
+//! model also declares its own discontinuities (eclipse entry and exit, a
+//! manoeuvre's edges: [`ForceModel::switching_times`], which the runner makes
+//! integration boundaries, so no step straddles one) and, for a force that
+//! uses propellant, its mass flow ([`ForceModel::mass_rate`]).
 
 pub mod gravity;
 
@@ -39,6 +43,19 @@ pub trait ForceModel: Debug + Send + Sync {
     /// Acceleration on the spacecraft, ECI, m/s².
     fn acceleration_eci(&self, state: &SpacecraftState) -> Vector3<f64>;
 
+    /// The rate of change of the spacecraft's mass this model causes, kg/s
+    /// (negative when propellant is spent). Default: none.
+    fn mass_rate(&self, state: &SpacecraftState) -> f64 {
+        let _ = state;
+        0.0
+    }
+
+    /// Push onto `out` the times in (`t0_s`, `t1_s`] (s since the epoch) at
+    /// which this model's acceleration is discontinuous. Default: none.
+    fn switching_times(&self, t0_s: f64, t1_s: f64, out: &mut Vec<f64>) {
+        let _ = (t0_s, t1_s, out);
+    }
+
     /// `a(deputy) − a(chief)`, ECI, m/s², with `relative_position_eci` the
     /// exact `r_deputy − r_chief` (the deputy's absolute position is rounded
     /// to the chief's magnitude). Models whose difference cancels badly (the
@@ -62,4 +79,10 @@ pub trait TorqueModel: Debug + Send + Sync {
 
     /// Torque, body axes, N·m.
     fn torque_body(&self, state: &SpacecraftState) -> Vector3<f64>;
+
+    /// As [`ForceModel::switching_times`]: the torque's discontinuities in
+    /// (`t0_s`, `t1_s`]. Default: none.
+    fn switching_times(&self, t0_s: f64, t1_s: f64, out: &mut Vec<f64>) {
+        let _ = (t0_s, t1_s, out);
+    }
 }

@@ -1,23 +1,40 @@
 //! Validation of a deputy's `[deputy.guidance]` and `[deputy.control]`
-//! sections into [`DeputyControl`]. Every rejection names the key, the value
-//! and what was expected.
+//! sections into [`DeputyControl`]: the flight software's configuration,
+//! its own constants (`[deputy.control.model]`, defaulting to the truth's),
+//! and how its run is judged. Every rejection names the key, the value and
+//! what was expected.
 
+use super::checker::Checker;
 use super::schema::{
-    AttitudeTargetKind, ControlSection, DesignKind, GuidanceSection, IntegralKind, ModelGravityKind, TranslationKind,
-    TranslationSection,
+    AttitudeTargetKind, ControlSection, DesignKind, GuidanceSection, IntegralKind, ModelGravityKind, ModelSection,
+    TranslationKind, TranslationSection,
 };
-use super::validate::Checker;
-use super::{DeputyControl, ScenarioError};
+use super::{DeputyControl, MetricsSettings, ScenarioError, Spacecraft};
 use crate::astro::constants::R_EARTH;
 use crate::astro::rotation::Mrp;
 use crate::env::gravity::EGM96_ZONALS;
-use crate::gnc::control::sdc::{IntegralStates, SdcOptions};
-use crate::gnc::control::sdre::{Design, SdreSettings, SdreWeights};
-use crate::gnc::guidance::ChiefGravity;
+use crate::gnc::config::{FlightSoftwareConfig, ModelConstants};
+use crate::gnc::control::{Design, SdreSettings, SdreWeights};
 use crate::gnc::guidance::{
-    axis_onto_x, AttitudeTarget, BodyAxis, Guidance, J2FreeTarget, RelativeOrbit, TranslationTarget,
+    axis_onto_x, AttitudeTarget, BodyAxis, GuidanceConfig, J2FreeTarget, RelativeOrbit, TranslationTarget,
 };
-use nalgebra::Vector3;
+use crate::gnc::model::sdc::{IntegralStates, SdcOptions};
+use crate::gnc::model::{ActuationModel, ChiefGravity};
+
+/// What the flight software's settings default to: the truth's values and
+/// the run's.
+pub(super) struct Defaults<'a> {
+    /// The run's epoch, TT seconds past J2000 (for Sun pointing).
+    pub epoch_tt_s: f64,
+    /// The truth's gravitational parameter, m³/s².
+    pub mu_m3_s2: f64,
+    /// The deputy as built.
+    pub spacecraft: &'a Spacecraft,
+    /// Its actuators.
+    pub actuation: &'a ActuationModel,
+    /// The tick period, s.
+    pub period_s: f64,
+}
 
 /// Default of `control.scaling_time_s`, s.
 pub const DEFAULT_SCALING_TIME_S: f64 = 100.0;
@@ -27,7 +44,20 @@ pub const DEFAULT_INTEGRAL_TIME_S: f64 = 600.0;
 pub const DEFAULT_SETTLE_POSITION_M: f64 = 0.01;
 pub const DEFAULT_SETTLE_ATTITUDE_DEG: f64 = 0.01;
 
-fn translation(c: &Checker, key: &str, t: &TranslationSection) -> Result<TranslationTarget, ScenarioError> {
+/// The field of the J2-free targets: the flight software's J2 if it assumes
+/// one, else EGM96's (the target is still the J2 natural motion).
+#[derive(Clone, Copy)]
+struct J2Field {
+    j2: f64,
+    radius_m: f64,
+}
+
+fn translation(
+    c: &Checker,
+    key: &str,
+    t: &TranslationSection,
+    field: J2Field,
+) -> Result<TranslationTarget, ScenarioError> {
     let k = |field: &str| format!("{key}.{field}");
     let orbit_fields =
         [("along_track_m", t.along_track_m), ("ex_m", t.ex_m), ("ey_m", t.ey_m), ("ix_m", t.ix_m), ("iy_m", t.iy_m)];
@@ -38,13 +68,10 @@ fn translation(c: &Checker, key: &str, t: &TranslationSection) -> Result<Transla
                     c.error(&k(field), "applies only to kind = \"relative_orbit\" or \"j2_free\", not to \"hold\"")
                 );
             }
-            let p = t.position_hill_m.ok_or_else(|| {
+            let p = t.position_hill_m.as_ref().ok_or_else(|| {
                 c.error(&k("position_hill_m"), "missing: kind = \"hold\" needs a Hill-frame position in m")
             })?;
-            for (i, v) in p.iter().enumerate() {
-                c.finite(&format!("{key}.position_hill_m[{i}]"), *v)?;
-            }
-            Ok(TranslationTarget::HoldPoint(Vector3::from(p)))
+            Ok(TranslationTarget::HoldPoint(c.vector(&k("position_hill_m"), p)?))
         }
         TranslationKind::RelativeOrbit | TranslationKind::J2Free => {
             if t.position_hill_m.is_some() {
@@ -59,7 +86,7 @@ fn translation(c: &Checker, key: &str, t: &TranslationSection) -> Result<Transla
             }
             let orbit = RelativeOrbit { along_track_m: v[0], ex_m: v[1], ey_m: v[2], ix_m: v[3], iy_m: v[4] };
             Ok(if t.kind == TranslationKind::J2Free {
-                TranslationTarget::J2Free(J2FreeTarget::new(orbit, EGM96_ZONALS[0], R_EARTH))
+                TranslationTarget::J2Free(J2FreeTarget::new(orbit, field.j2, field.radius_m))
             } else {
                 TranslationTarget::RelativeOrbit(orbit)
             })
@@ -72,7 +99,7 @@ fn attitude_target(
     c: &Checker,
     key: &str,
     kind: AttitudeTargetKind,
-    inertial_mrp: Option<[f64; 3]>,
+    inertial_mrp: Option<&Vec<f64>>,
     pointing_axis: Option<&str>,
     epoch_tt_s: f64,
 ) -> Result<AttitudeTarget, ScenarioError> {
@@ -112,7 +139,7 @@ fn base_attitude_target(
     c: &Checker,
     key: &str,
     kind: AttitudeTargetKind,
-    inertial_mrp: Option<[f64; 3]>,
+    inertial_mrp: Option<&Vec<f64>>,
     epoch_tt_s: f64,
 ) -> Result<AttitudeTarget, ScenarioError> {
     let k = |field: &str| format!("{key}.{field}");
@@ -132,17 +159,21 @@ fn base_attitude_target(
                     "missing: attitude = \"inertial\" needs the MRP of the target frame relative to ECI",
                 )
             })?;
-            for (i, v) in m.iter().enumerate() {
-                c.finite(&format!("{key}.inertial_mrp[{i}]"), *v)?;
-            }
-            AttitudeTarget::Inertial(Mrp::from_vector(Vector3::from(m)).to_dcm())
+            AttitudeTarget::Inertial(Mrp::from_vector(c.vector(&k("inertial_mrp"), m)?).to_dcm())
         }
     })
 }
 
-fn guidance(c: &Checker, key: &str, g: &GuidanceSection, epoch_tt_s: f64) -> Result<Guidance, ScenarioError> {
+fn guidance(
+    c: &Checker,
+    key: &str,
+    g: &GuidanceSection,
+    epoch_tt_s: f64,
+    field: J2Field,
+) -> Result<GuidanceConfig, ScenarioError> {
     let k = |field: &str| format!("{key}.{field}");
-    let mut attitude = attitude_target(c, key, g.attitude, g.inertial_mrp, g.pointing_axis.as_deref(), epoch_tt_s)?;
+    let mut attitude =
+        attitude_target(c, key, g.attitude, g.inertial_mrp.as_ref(), g.pointing_axis.as_deref(), epoch_tt_s)?;
     if let Some(slew) = &g.slew {
         let sk = |field: &str| format!("{key}.slew.{field}");
         let start_s = c.non_negative(&sk("start_s"), slew.start_s, "a start time in s")?;
@@ -151,36 +182,41 @@ fn guidance(c: &Checker, key: &str, g: &GuidanceSection, epoch_tt_s: f64) -> Res
             c,
             &format!("{key}.slew"),
             slew.attitude,
-            slew.inertial_mrp,
+            slew.inertial_mrp.as_ref(),
             slew.pointing_axis.as_deref(),
             epoch_tt_s,
         )?;
         attitude = AttitudeTarget::Slew { from: Box::new(attitude), to: Box::new(to), start_s, duration_s };
     }
-    let mut target = translation(c, &k("translation"), &g.translation)?;
+    let mut target = translation(c, &k("translation"), &g.translation, field)?;
     if let Some(r) = &g.reconfiguration {
         let rk = |field: &str| format!("{key}.reconfiguration.{field}");
         let start_s = c.non_negative(&rk("start_s"), r.start_s, "a start time in s")?;
         let duration_s = c.non_negative(&rk("duration_s"), r.duration_s, "a duration in s (0 for a step)")?;
-        let to = translation(c, &rk("translation"), &r.translation)?;
+        let to = translation(c, &rk("translation"), &r.translation, field)?;
         target = TranslationTarget::Transfer { from: Box::new(target), to: Box::new(to), start_s, duration_s };
     }
-    Ok(Guidance { translation: target, attitude })
+    Ok(GuidanceConfig { translation: target, attitude })
 }
 
 /// `[deputy.guidance]` + `[deputy.control]` of deputy `key` (e.g. `deputy[0]`).
-/// `epoch_tt_s`: the run's epoch, TT seconds past J2000 (for Sun pointing).
-pub fn deputy_control(
+pub(super) fn deputy_control(
     c: &Checker,
     key: &str,
     guidance_section: Option<&GuidanceSection>,
     control: &ControlSection,
-    epoch_tt_s: f64,
+    defaults: &Defaults,
 ) -> Result<DeputyControl, ScenarioError> {
     let g = guidance_section.ok_or_else(|| {
         c.error(&format!("{key}.guidance"), "missing: a controlled deputy needs [deputy.guidance] (its targets)")
     })?;
-    let guidance = guidance(c, &format!("{key}.guidance"), g, epoch_tt_s)?;
+    let constants =
+        model_constants(c, &format!("{key}.control.model"), control.model_gravity, &control.model, defaults)?;
+    let field = match constants.gravity {
+        ChiefGravity::J2 { j2, radius } => J2Field { j2, radius_m: radius },
+        ChiefGravity::Keplerian => J2Field { j2: EGM96_ZONALS[0], radius_m: R_EARTH },
+    };
+    let guidance = guidance(c, &format!("{key}.guidance"), g, defaults.epoch_tt_s, field)?;
     let k = |field: &str| format!("{key}.control.{field}");
     let unit_interval = |field: &str, v: Option<f64>| -> Result<f64, ScenarioError> {
         let v = c.finite(&k(field), v.unwrap_or(1.0))?;
@@ -216,19 +252,15 @@ pub fn deputy_control(
     };
     let w = &control.weights;
     let wk = |field: &str| format!("{key}.control.weights.{field}");
-    let weights = SdreWeights {
-        position_m: c.positive(&wk("position_m"), w.position_m, "a position error size in m")?,
-        velocity_m_s: c.positive(&wk("velocity_m_s"), w.velocity_m_s, "a velocity error size in m/s")?,
-        attitude_rad: c.positive(&wk("attitude_deg"), w.attitude_deg, "an attitude error size in deg")?.to_radians(),
-        rate_rad_s: c.positive(&wk("rate_deg_s"), w.rate_deg_s, "a rate error size in deg/s")?.to_radians(),
-        integral_time_s: c.positive(
-            &wk("integral_time_s"),
-            w.integral_time_s.unwrap_or(DEFAULT_INTEGRAL_TIME_S),
-            "a time in s",
-        )?,
-        force_n: c.non_negative(&wk("force_n"), w.force_n, "a force size in N (0: no force authority)")?,
-        torque_n_m: c.non_negative(&wk("torque_n_m"), w.torque_n_m, "a torque size in N·m (0: no torque authority)")?,
-    };
+    let weights = SdreWeights::for_wrench(
+        c.positive(&wk("position_m"), w.position_m, "a position error size in m")?,
+        c.positive(&wk("velocity_m_s"), w.velocity_m_s, "a velocity error size in m/s")?,
+        c.positive(&wk("attitude_deg"), w.attitude_deg, "an attitude error size in deg")?.to_radians(),
+        c.positive(&wk("rate_deg_s"), w.rate_deg_s, "a rate error size in deg/s")?.to_radians(),
+        c.positive(&wk("integral_time_s"), w.integral_time_s.unwrap_or(DEFAULT_INTEGRAL_TIME_S), "a time in s")?,
+        c.non_negative(&wk("force_n"), w.force_n, "a force size in N (0: no force authority)")?,
+        c.non_negative(&wk("torque_n_m"), w.torque_n_m, "a torque size in N·m (0: no torque authority)")?,
+    );
     let update_every = control.update_every.unwrap_or(1);
     if update_every == 0 {
         return Err(c.error(&k("update_every"), "got 0, expected a number of ticks ≥ 1"));
@@ -236,7 +268,8 @@ pub fn deputy_control(
     let settings = SdreSettings {
         design: match control.design {
             DesignKind::Sdre => Design::Sdre,
-            DesignKind::Lqr => Design::LinearLqr,
+            DesignKind::Lqr => Design::Lqr,
+            DesignKind::LqrScheduled => Design::LqrScheduled,
         },
         weights,
         update_every,
@@ -252,10 +285,7 @@ pub fn deputy_control(
             "a margin",
         )?,
     };
-    Ok(DeputyControl {
-        guidance,
-        options,
-        settings,
+    let metrics = MetricsSettings {
         settling_time_s: c.non_negative(
             &k("settling_time_s"),
             control.settling_time_s.unwrap_or(0.0),
@@ -273,9 +303,53 @@ pub fn deputy_control(
                 "an attitude band in deg",
             )?
             .to_radians(),
-        model_gravity: match control.model_gravity {
-            ModelGravityKind::Keplerian => ChiefGravity::Keplerian,
-            ModelGravityKind::J2 => ChiefGravity::J2 { j2: EGM96_ZONALS[0], radius: R_EARTH },
+    };
+    Ok(DeputyControl {
+        flight_software: FlightSoftwareConfig {
+            constants,
+            actuation: defaults.actuation.clone(),
+            guidance,
+            sdc: options,
+            controller: settings,
+            period_s: defaults.period_s,
+        },
+        metrics,
+        allow_fast_loop: control.allow_fast_loop,
+        fail_on_gain_failure: control.fail_on_gain_failure,
+    })
+}
+
+/// `[deputy.control.model]` with `model_gravity`: the flight software's
+/// constants, each defaulting to the truth's.
+fn model_constants(
+    c: &Checker,
+    key: &str,
+    gravity: ModelGravityKind,
+    m: &ModelSection,
+    defaults: &Defaults,
+) -> Result<ModelConstants, ScenarioError> {
+    let k = |field: &str| format!("{key}.{field}");
+    let gravity = match gravity {
+        ModelGravityKind::Keplerian => {
+            for (field, value) in [("j2", m.j2), ("radius_m", m.radius_m)] {
+                if value.is_some() {
+                    return Err(c.error(&k(field), "applies only with model_gravity = \"j2\""));
+                }
+            }
+            ChiefGravity::Keplerian
+        }
+        ModelGravityKind::J2 => ChiefGravity::J2 {
+            j2: c.finite(&k("j2"), m.j2.unwrap_or(EGM96_ZONALS[0]))?,
+            radius: c.positive(&k("radius_m"), m.radius_m.unwrap_or(R_EARTH), "a reference radius in m")?,
+        },
+    };
+    Ok(ModelConstants {
+        mu_m3_s2: c.positive(&k("mu_m3_s2"), m.mu_m3_s2.unwrap_or(defaults.mu_m3_s2), "a gravitational parameter")?,
+        gravity,
+        mass_kg: c.positive(&k("mass_kg"), m.mass_kg.unwrap_or(defaults.spacecraft.mass_kg), "a mass in kg")?,
+        inertia_kg_m2: match &m.inertia_kg_m2 {
+            Some(rows) => super::validate::inertia(c, &k("inertia_kg_m2"), rows)?,
+            None => defaults.spacecraft.inertia_kg_m2,
         },
     })
 }

@@ -3,22 +3,35 @@
 //! [`Scenario::from_toml`] parses with unknown keys rejected, then
 //! [`validate`] checks every value. All failures are a [`ScenarioError`]
 //! naming the file, the key path, the value and what was expected. The key
-//! reference is in `docs/user-guide.md`.
+//! reference is in `docs/user-guide.md`. The same validation serves a
+//! scenario written in code ([`builder`]), and the shipped scenarios are
+//! [`presets`] to start from.
+//!
+//! Checks that need the models — the bandwidth of each loop against its
+//! control period, the keep-out of the target path — run just before a run
+//! starts (`crate::sim::preflight`).
 
+pub mod builder;
+mod checker;
 mod control;
 mod error;
+pub mod presets;
 pub mod schema;
 mod validate;
 
+pub use builder::ScenarioBuilder;
 pub use error::ScenarioError;
-pub use validate::{validate, DEFAULT_ABSOLUTE_TOLERANCE, DEFAULT_RELATIVE_TOLERANCE};
+pub use validate::{
+    validate, DEFAULT_ABSOLUTE_TOLERANCE, DEFAULT_KEEP_OUT_RADIUS_M, DEFAULT_MAX_ANGULAR_RATE_RAD_S,
+    DEFAULT_MAX_OUTPUT_ROWS, DEFAULT_MAX_RANGE_M, DEFAULT_MAX_STEPS_PER_OUTPUT, DEFAULT_MAX_TICKS,
+    DEFAULT_RELATIVE_TOLERANCE,
+};
 
 use crate::astro::elements::ClassicalElements;
 use crate::astro::rotation::Mrp;
 use crate::dynamics::integrator::Method;
-use crate::gnc::control::sdc::SdcOptions;
-use crate::gnc::control::sdre::SdreSettings;
-use crate::gnc::guidance::{ChiefGravity, Guidance};
+use crate::gnc::config::FlightSoftwareConfig;
+use crate::gnc::model::ActuationModel;
 use hifitime::Epoch;
 use nalgebra::{Matrix3, Vector3};
 use std::path::Path;
@@ -51,6 +64,28 @@ pub struct Scenario {
     pub deputies: Vec<Deputy>,
     /// Flight-software tick period of the controlled deputies, s.
     pub control_period_s: f64,
+    /// Limits, keep-out and budgets.
+    pub safety: Safety,
+}
+
+/// What stops a run, what it must keep clear of, what it may cost
+/// (`[safety]`, SI).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Safety {
+    /// Minimum separation between spacecraft and of a target from the chief, m.
+    pub keep_out_radius_m: f64,
+    /// Largest angular rate of any spacecraft before the run stops, rad/s.
+    pub max_angular_rate_rad_s: f64,
+    /// Largest range of a deputy from the chief before the run stops, m.
+    pub max_range_m: f64,
+    /// Integrator steps allowed between two outputs.
+    pub max_steps_per_output: u64,
+    /// Output rows allowed.
+    pub max_output_rows: u64,
+    /// Ticks allowed per controlled deputy.
+    pub max_ticks: u64,
+    /// Wall-clock limit, s.
+    pub max_wall_s: Option<f64>,
 }
 
 /// Which gravity field.
@@ -118,35 +153,40 @@ pub struct Deputy {
     pub spacecraft: Spacecraft,
     /// Initial attitude.
     pub attitude: InitialAttitude,
+    /// The actuators on board (the truth): how their inputs act on the body.
+    /// The ideal wrench unless set in code (thrusters come with their issue).
+    pub actuation: ActuationModel,
     /// Guidance and controller, if the deputy is controlled.
     pub control: Option<DeputyControl>,
 }
 
-/// A controlled deputy's flight software settings.
+/// A controlled deputy: its flight software, and how its run is judged.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DeputyControl {
-    pub guidance: Guidance,
-    pub options: SdcOptions,
-    pub settings: SdreSettings,
+    /// The flight software's whole configuration (its own constants included).
+    pub flight_software: FlightSoftwareConfig,
+    /// How the control metrics are taken.
+    pub metrics: MetricsSettings,
+    /// Run even if the initial closed loop is too fast for the tick.
+    pub allow_fast_loop: bool,
+    /// A failed gain update fails the run.
+    pub fail_on_gain_failure: bool,
+}
+
+/// How the control metrics are taken (`crate::sim::metrics`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MetricsSettings {
     /// Errors are summarised after this time, s.
     pub settling_time_s: f64,
     /// Bands of the settling time: position (m) and attitude (rad) errors.
     pub settle_position_m: f64,
     pub settle_attitude_rad: f64,
-    /// The gravity field the flight software assumes.
-    pub model_gravity: ChiefGravity,
 }
 
 impl Scenario {
     /// Parse and validate TOML text; `source` names it in error messages.
     pub fn from_toml(text: &str, source: &str) -> Result<Self, ScenarioError> {
-        let deserializer = toml::Deserializer::new(text);
-        let file: schema::ScenarioFile = serde_path_to_error::deserialize(deserializer).map_err(|e| {
-            let key = e.path().to_string();
-            let key = if key == "." { String::new() } else { key };
-            ScenarioError::new(source, key, e.into_inner().to_string().trim_end().replace('\n', "\n  "))
-        })?;
-        validate(file, source)
+        validate(schema::ScenarioFile::parse(text, source)?, source)
     }
 
     /// Read, parse and validate a file.

@@ -3,11 +3,17 @@
 //! Every table rejects unknown keys. Units are SI unless the key name says
 //! otherwise (`_km`, `_deg`, `_deg_s`). The user guide documents each key;
 //! [`super::validate`] turns this into a [`super::Scenario`].
+//!
+//! These types are also the programmatic way to write a scenario
+//! ([`super::builder`]): fill them in code (every table has a `Default` or
+//! a constructor), then validate exactly as a file is validated. Arrays are
+//! read as lists and their lengths checked in validation, so `[1, 2, 3, 4]`
+//! for a 3-vector is an error naming the key, never a truncation.
 
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
 /// Top level of a scenario file.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct ScenarioFile {
     /// Name used for the output folder and reports (default: `scenario`).
@@ -32,10 +38,53 @@ pub struct ScenarioFile {
     /// Period of the flight-software ticks of every controlled deputy, s
     /// (default 1).
     pub control_period_s: Option<f64>,
+    /// `[safety]`: limits that stop a run, keep-out, budgets.
+    #[serde(default)]
+    pub safety: SafetySection,
+}
+
+impl ScenarioFile {
+    /// Parse TOML text (unknown keys rejected); `source` names it in errors.
+    /// The result is not validated yet ([`super::validate`]).
+    pub fn parse(text: &str, source: &str) -> Result<Self, super::ScenarioError> {
+        let deserializer = toml::Deserializer::new(text);
+        serde_path_to_error::deserialize(deserializer).map_err(|e| {
+            let key = e.path().to_string();
+            let key = if key == "." { String::new() } else { key };
+            super::ScenarioError::new(source, key, e.into_inner().to_string().trim_end().replace('\n', "\n  "))
+        })
+    }
+
+    /// As TOML (for a scenario written in code: the file that reproduces it).
+    pub fn to_toml(&self) -> String {
+        toml::to_string(self).unwrap_or_else(|e| format!("# cannot be written as TOML: {e}\n"))
+    }
+}
+
+/// `[safety]`: what stops a run and what it may cost (each key optional;
+/// defaults in `super::validate`, documented in the user guide).
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct SafetySection {
+    /// Minimum distance between any two spacecraft, and between a deputy's
+    /// target and the chief, m.
+    pub keep_out_radius_m: Option<f64>,
+    /// A spacecraft spinning faster than this stops the run, rad/s.
+    pub max_angular_rate_rad_s: Option<f64>,
+    /// A deputy farther than this from the chief stops the run, m.
+    pub max_range_m: Option<f64>,
+    /// Integrator steps allowed between two output times.
+    pub max_steps_per_output: Option<u64>,
+    /// Output rows a run may write.
+    pub max_output_rows: Option<u64>,
+    /// Flight-software ticks a run may make (per deputy).
+    pub max_ticks: Option<u64>,
+    /// Wall-clock time after which the run stops as `"timeout"`, s.
+    pub max_wall_s: Option<f64>,
 }
 
 /// `[gravity]`.
-#[derive(Debug, Clone, Default, Deserialize)]
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct GravitySection {
     /// Which model.
@@ -46,7 +95,7 @@ pub struct GravitySection {
 }
 
 /// `gravity.model`.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum GravityKind {
     /// μ/r² only.
@@ -59,7 +108,7 @@ pub enum GravityKind {
 }
 
 /// `[integrator]`.
-#[derive(Debug, Clone, Default, Deserialize)]
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct IntegratorSection {
     /// Which method.
@@ -78,7 +127,7 @@ pub struct IntegratorSection {
 }
 
 /// `integrator.method`.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum MethodKind {
     /// Fixed-step classical Runge–Kutta 4.
@@ -91,7 +140,7 @@ pub enum MethodKind {
 }
 
 /// `[chief]`.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct ChiefSection {
     /// `[chief.orbit]`.
@@ -105,7 +154,7 @@ pub struct ChiefSection {
 
 /// `[chief.orbit]`: classical elements. Give either `semi_major_axis_km` and
 /// `eccentricity`, or `perigee_altitude_km` and `apogee_altitude_km`.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct OrbitSection {
     /// Semi-major axis, km.
@@ -130,32 +179,30 @@ pub struct OrbitSection {
 }
 
 /// `[*.spacecraft]`.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct SpacecraftSection {
     /// Wet mass at the epoch, kg.
     pub mass_kg: f64,
-    /// Inertia about the centre of mass in body axes, kg·m², rows.
-    pub inertia_kg_m2: [[f64; 3]; 3],
+    /// Inertia about the centre of mass in body axes, kg·m², three rows of three.
+    pub inertia_kg_m2: Vec<Vec<f64>>,
 }
 
 /// `[*.attitude]`.
-#[derive(Debug, Clone, Default, Deserialize)]
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct AttitudeSection {
     /// The frame the attitude is given against (default `hill`).
     #[serde(default)]
     pub reference: AttitudeReferenceKind,
     /// MRP of the body frame relative to the reference frame (default 0).
-    #[serde(default)]
-    pub mrp: [f64; 3],
+    pub mrp: Option<Vec<f64>>,
     /// Body rate relative to the reference frame, body axes, deg/s (default 0).
-    #[serde(default)]
-    pub angular_velocity_deg_s: [f64; 3],
+    pub angular_velocity_deg_s: Option<Vec<f64>>,
 }
 
 /// `attitude.reference`.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum AttitudeReferenceKind {
     /// Inertial axes.
@@ -166,15 +213,15 @@ pub enum AttitudeReferenceKind {
 }
 
 /// `[[deputy]]`.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct DeputySection {
     /// Name (default `deputy1`, `deputy2`, …): letters, digits, `_`, `-`.
     pub name: Option<String>,
     /// Position relative to the chief in the chief's Hill frame, m.
-    pub position_hill_m: [f64; 3],
+    pub position_hill_m: Vec<f64>,
     /// Velocity relative to the chief, taken in the rotating Hill frame, m/s.
-    pub velocity_hill_m_s: [f64; 3],
+    pub velocity_hill_m_s: Vec<f64>,
     /// Spacecraft properties (default: the chief's).
     pub spacecraft: Option<SpacecraftSection>,
     /// Initial attitude (reference `hill` is the chief's Hill frame).
@@ -187,14 +234,14 @@ pub struct DeputySection {
 }
 
 /// `[deputy.guidance]`.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct GuidanceSection {
     /// Attitude target (default `hill`).
     #[serde(default)]
     pub attitude: AttitudeTargetKind,
     /// For `attitude = "inertial"`: MRP of the target frame relative to ECI.
-    pub inertial_mrp: Option<[f64; 3]>,
+    pub inertial_mrp: Option<Vec<f64>>,
     /// For the pointing targets: the body axis that points (`"+x"` default,
     /// `"-x"`, `"+y"`, `"-y"`, `"+z"`, `"-z"`).
     pub pointing_axis: Option<String>,
@@ -207,7 +254,7 @@ pub struct GuidanceSection {
 }
 
 /// `[deputy.guidance.slew]`.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct SlewSection {
     /// Start of the slew, s after the epoch.
@@ -217,13 +264,13 @@ pub struct SlewSection {
     /// The new attitude target.
     pub attitude: AttitudeTargetKind,
     /// For `attitude = "inertial"`.
-    pub inertial_mrp: Option<[f64; 3]>,
+    pub inertial_mrp: Option<Vec<f64>>,
     /// For the pointing targets (default `"+x"`).
     pub pointing_axis: Option<String>,
 }
 
 /// `guidance.attitude`.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum AttitudeTargetKind {
     /// Body axes on the Hill axes.
@@ -238,13 +285,13 @@ pub enum AttitudeTargetKind {
 }
 
 /// A translation target.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct TranslationSection {
     /// `hold`, `relative_orbit` or `j2_free`.
     pub kind: TranslationKind,
     /// `hold`: the Hill-frame position, m.
-    pub position_hill_m: Option<[f64; 3]>,
+    pub position_hill_m: Option<Vec<f64>>,
     /// `relative_orbit`: relative orbital elements × a, m (default 0 each).
     pub along_track_m: Option<f64>,
     pub ex_m: Option<f64>,
@@ -254,7 +301,7 @@ pub struct TranslationSection {
 }
 
 /// `translation.kind`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum TranslationKind {
     Hold,
@@ -263,7 +310,7 @@ pub enum TranslationKind {
 }
 
 /// `[deputy.guidance.reconfiguration]`.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct ReconfigurationSection {
     /// Start of the transfer, s after the epoch.
@@ -275,7 +322,7 @@ pub struct ReconfigurationSection {
 }
 
 /// `[deputy.control]`.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct ControlSection {
     /// `sdre` (default) or the linear baseline `lqr`.
@@ -306,21 +353,56 @@ pub struct ControlSection {
     /// Error bands of the settling time (defaults 1 cm, 0.01°).
     pub settle_position_m: Option<f64>,
     pub settle_attitude_deg: Option<f64>,
+    /// Run even if the initial closed loop is too fast for the control
+    /// period (default false: refused before the run).
+    #[serde(default)]
+    pub allow_fast_loop: bool,
+    /// A gain update that fails ends the run as failed (default false: the
+    /// last good gain flies on and the failure is an event).
+    #[serde(default)]
+    pub fail_on_gain_failure: bool,
     /// `[deputy.control.weights]`.
     pub weights: WeightsSection,
+    /// `[deputy.control.model]`: the flight software's own constants
+    /// (default: the truth's).
+    #[serde(default)]
+    pub model: ModelSection,
+}
+
+/// `[deputy.control.model]`: what the flight software assumes, each
+/// defaulting to the truth's value.
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ModelSection {
+    /// The Earth's gravitational parameter, m³/s².
+    pub mu_m3_s2: Option<f64>,
+    /// Unnormalised J2 (with `model_gravity = "j2"`).
+    pub j2: Option<f64>,
+    /// Reference radius of J2, m (with `model_gravity = "j2"`).
+    pub radius_m: Option<f64>,
+    /// The deputy's mass, kg.
+    pub mass_kg: Option<f64>,
+    /// The deputy's inertia, body axes, kg·m², rows.
+    pub inertia_kg_m2: Option<Vec<Vec<f64>>>,
 }
 
 /// `control.design`.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum DesignKind {
+    /// The gain from the SDC model at the current state.
     #[default]
     Sdre,
+    /// The textbook linear baseline: one constant gain on the model
+    /// linearised at the reference, and that model's feed-forward.
     Lqr,
+    /// A gain re-designed at each update on the model linearised at the
+    /// chief, with the SDRE's nonlinear feed-forward.
+    LqrScheduled,
 }
 
 /// `control.model_gravity`.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ModelGravityKind {
     #[default]
@@ -329,7 +411,7 @@ pub enum ModelGravityKind {
 }
 
 /// An entry of `control.integrals`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum IntegralKind {
     Position,
@@ -339,7 +421,7 @@ pub enum IntegralKind {
 }
 
 /// `[deputy.control.weights]`: characteristic sizes (Bryson's rule).
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct WeightsSection {
     pub position_m: f64,

@@ -151,3 +151,82 @@ fn unreadable_file_is_an_error() {
     let e = Scenario::from_file(Path::new("/nonexistent/scenario.toml")).unwrap_err();
     assert!(e.to_string().contains("cannot read"), "{e}");
 }
+
+/// Hostile values found by a review, each refused with its key and real
+/// cause (not truncated, not misreported).
+#[test]
+fn hostile_values_are_refused_with_their_cause() {
+    let cases = [
+        // A fourth number used to be dropped silently.
+        (
+            "position_hill_m = [0.0, 100.0, 0.0]",
+            "position_hill_m = [0.0, 100.0, 0.0, 4.0]",
+            "deputy[0].position_hill_m",
+            "expected 3",
+        ),
+        (
+            "inertia_kg_m2 = [[10.0, 0.0, 0.0], [0.0, 12.0, 0.0], [0.0, 0.0, 14.0]]",
+            "inertia_kg_m2 = [[10.0, 0.0, 0.0, 0.0], [0.0, 12.0, 0.0], [0.0, 0.0, 14.0]]",
+            "chief.spacecraft.inertia_kg_m2[0]",
+            "expected 3",
+        ),
+        (
+            "inertia_kg_m2 = [[10.0, 0.0, 0.0], [0.0, 12.0, 0.0], [0.0, 0.0, 14.0]]",
+            "inertia_kg_m2 = [[10.0, 0.0, 0.0], [0.0, 12.0, 0.0], [0.0, 0.0, 14.0], [0.0, 0.0, 0.0]]",
+            "chief.spacecraft.inertia_kg_m2",
+            "expected 3 rows",
+        ),
+        // "set-up: chief orbit is rectilinear" with no key, before.
+        ("semi_major_axis_km = 7000.0", "semi_major_axis_km = 1e300", "chief.orbit.semi_major_axis_km", "Hill sphere"),
+        ("semi_major_axis_km = 7000.0", "semi_major_axis_km = 5e6", "chief.orbit.semi_major_axis_km", "Hill sphere"),
+    ];
+    for (from, to, key, needle) in cases {
+        let e = error_of(&edited(from, to));
+        assert_eq!(e.key, key, "{to}: {e}");
+        assert!(e.detail.contains(needle), "{to}: {e}");
+    }
+    // "tolerance too tight" for a tolerance of 1e6, before.
+    let e = error_of(&format!("{MINIMAL}\n[integrator]\nmethod = \"dp87\"\nrelative_tolerance = 1e6\n"));
+    assert_eq!(e.key, "integrator.relative_tolerance", "{e}");
+    assert!(e.detail.contains("between 1e-15 and 1e-3"), "{e}");
+    let e = error_of(&format!("{MINIMAL}\n[integrator]\nmethod = \"dp54\"\nabsolute_tolerance = 1e-30\n"));
+    assert_eq!(e.key, "integrator.absolute_tolerance", "{e}");
+    let e = error_of(&format!("{MINIMAL}[deputy.attitude]\nmrp = [0.1, 0.2]\n"));
+    assert_eq!(e.key, "deputy[0].attitude.mrp", "{e}");
+    // A huge but well-formed inertia is accepted (it was "not symmetric").
+    let s = Scenario::from_toml(
+        &edited(
+            "inertia_kg_m2 = [[10.0, 0.0, 0.0], [0.0, 12.0, 0.0], [0.0, 0.0, 14.0]]",
+            "inertia_kg_m2 = [[1e300, 0.0, 0.0], [0.0, 1.2e300, 0.0], [0.0, 0.0, 1.4e300]]",
+        ),
+        "t",
+    )
+    .unwrap();
+    assert_eq!(s.chief.spacecraft.inertia_kg_m2[(2, 2)], 1.4e300);
+}
+
+/// `[safety]`: documented defaults, each key checked.
+#[test]
+fn safety_defaults_and_checks() {
+    let s = Scenario::from_toml(MINIMAL, "t").unwrap();
+    assert_eq!(s.safety.keep_out_radius_m, DEFAULT_KEEP_OUT_RADIUS_M);
+    assert_eq!(s.safety.max_angular_rate_rad_s, DEFAULT_MAX_ANGULAR_RATE_RAD_S);
+    assert_eq!(s.safety.max_range_m, DEFAULT_MAX_RANGE_M);
+    assert_eq!(s.safety.max_steps_per_output, DEFAULT_MAX_STEPS_PER_OUTPUT);
+    assert_eq!(s.safety.max_output_rows, DEFAULT_MAX_OUTPUT_ROWS);
+    assert_eq!(s.safety.max_ticks, DEFAULT_MAX_TICKS);
+    assert_eq!(s.safety.max_wall_s, None);
+    let e = error_of(&format!("{MINIMAL}\n[safety]\nmax_ticks = 0\n"));
+    assert_eq!(e.key, "safety.max_ticks", "{e}");
+    let e = error_of(&format!("{MINIMAL}\n[safety]\nmax_wall_s = -1.0\n"));
+    assert_eq!(e.key, "safety.max_wall_s", "{e}");
+    // The initial state against the limits: a deputy inside the keep-out
+    // radius, beyond the range, or spinning beyond the rate limit.
+    let e = error_of(&edited("position_hill_m = [0.0, 100.0, 0.0]", "position_hill_m = [0.0, 1.0, 0.0]"));
+    assert_eq!(e.key, "deputy[0].position_hill_m", "{e}");
+    assert!(e.detail.contains("keep_out_radius_m"), "{e}");
+    let e = error_of(&edited("position_hill_m = [0.0, 100.0, 0.0]", "position_hill_m = [0.0, 2e5, 0.0]"));
+    assert!(e.detail.contains("max_range_m"), "{e}");
+    let e = error_of(&format!("{MINIMAL}[deputy.attitude]\nangular_velocity_deg_s = [90.0, 0.0, 0.0]\n"));
+    assert_eq!(e.key, "deputy[0].attitude.angular_velocity_deg_s", "{e}");
+}

@@ -2,76 +2,45 @@
 //! [`Scenario`]. Every rejection names the key path, the value and what was
 //! expected.
 
+use super::checker::Checker;
 use super::schema::{
-    AttitudeReferenceKind, AttitudeSection, GravityKind, IntegratorSection, MethodKind, OrbitSection, ScenarioFile,
-    SpacecraftSection,
+    AttitudeReferenceKind, AttitudeSection, GravityKind, IntegratorSection, MethodKind, OrbitSection, SafetySection,
+    ScenarioFile, SpacecraftSection,
 };
-use super::{AttitudeReference, Chief, Deputy, GravityModel, InitialAttitude, Scenario, ScenarioError, Spacecraft};
-use crate::astro::constants::R_EARTH;
+use super::{
+    AttitudeReference, Chief, Deputy, GravityModel, InitialAttitude, Safety, Scenario, ScenarioError, Spacecraft,
+};
+use crate::astro::constants::{GM_EARTH, R_EARTH};
 use crate::astro::elements::ClassicalElements;
 use crate::astro::rotation::Mrp;
 use crate::astro::time::parse_utc;
 use crate::dynamics::integrator::{Method, Tolerances};
 use crate::dynamics::rigid_body::validate_inertia;
 use crate::env::gravity::MAX_ZONAL_DEGREE;
-use nalgebra::{Matrix3, Vector3};
+use crate::gnc::model::ActuationModel;
 
 /// Default relative tolerance of the adaptive integrators.
 pub const DEFAULT_RELATIVE_TOLERANCE: f64 = 1e-11;
 /// Default absolute tolerance of the adaptive integrators (m, m/s, rad/s, kg).
 pub const DEFAULT_ABSOLUTE_TOLERANCE: f64 = 1e-10;
-
-/// Checks one file, remembering its name for the messages (also used by
-/// [`super::control`]).
-pub(super) struct Checker<'a> {
-    pub(super) source: &'a str,
-}
-
-impl Checker<'_> {
-    pub(super) fn error(&self, key: &str, detail: impl Into<String>) -> ScenarioError {
-        ScenarioError::new(self.source, key, detail)
-    }
-
-    pub(super) fn finite(&self, key: &str, value: f64) -> Result<f64, ScenarioError> {
-        if value.is_finite() {
-            Ok(value)
-        } else {
-            Err(self.error(key, format!("got {value}, expected a finite number")))
-        }
-    }
-
-    pub(super) fn positive(&self, key: &str, value: f64, what: &str) -> Result<f64, ScenarioError> {
-        if self.finite(key, value)? > 0.0 {
-            Ok(value)
-        } else {
-            Err(self.error(key, format!("got {value}, expected {what} (> 0)")))
-        }
-    }
-
-    pub(super) fn non_negative(&self, key: &str, value: f64, what: &str) -> Result<f64, ScenarioError> {
-        if self.finite(key, value)? >= 0.0 {
-            Ok(value)
-        } else {
-            Err(self.error(key, format!("got {value}, expected {what} (≥ 0)")))
-        }
-    }
-
-    fn vector(&self, key: &str, value: [f64; 3]) -> Result<Vector3<f64>, ScenarioError> {
-        for (i, x) in value.iter().enumerate() {
-            self.finite(&format!("{key}[{i}]"), *x)?;
-        }
-        Ok(Vector3::from(value))
-    }
-
-    fn name(&self, key: &str, value: &str) -> Result<String, ScenarioError> {
-        let ok = !value.is_empty() && value.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-');
-        if ok {
-            Ok(value.to_string())
-        } else {
-            Err(self.error(key, format!("got {value:?}, expected a non-empty name of letters, digits, '_' or '-'")))
-        }
-    }
-}
+/// Tolerances accepted: relative in [1e-15, 1e-3], absolute in [1e-15, 1e-3]
+/// (tighter is below rounding; looser controls nothing).
+const TOLERANCE_RANGE: (f64, f64) = (1e-15, 1e-3);
+/// Default `safety.keep_out_radius_m`, m.
+pub const DEFAULT_KEEP_OUT_RADIUS_M: f64 = 5.0;
+/// Default `safety.max_angular_rate_rad_s`, rad/s (57°/s).
+pub const DEFAULT_MAX_ANGULAR_RATE_RAD_S: f64 = 1.0;
+/// Default `safety.max_range_m`, m (100 km).
+pub const DEFAULT_MAX_RANGE_M: f64 = 1e5;
+/// Default `safety.max_steps_per_output`.
+pub const DEFAULT_MAX_STEPS_PER_OUTPUT: u64 = 10_000_000;
+/// Default `safety.max_output_rows` (a row is about 200 bytes per spacecraft).
+pub const DEFAULT_MAX_OUTPUT_ROWS: u64 = 1_000_000;
+/// Default `safety.max_ticks` (per controlled deputy).
+pub const DEFAULT_MAX_TICKS: u64 = 10_000_000;
+/// The chief's apoapsis must be inside the Earth's Hill sphere (about
+/// 1.5 million km): beyond it the Sun, not the Earth, holds the orbit.
+const MAX_APOAPSIS_M: f64 = 1.5e9;
 
 /// Check a parsed file; `source` names it in error messages.
 pub fn validate(file: ScenarioFile, source: &str) -> Result<Scenario, ScenarioError> {
@@ -81,9 +50,34 @@ pub fn validate(file: ScenarioFile, source: &str) -> Result<Scenario, ScenarioEr
         .map_err(|e| c.error("epoch_utc", format!("got {:?}, expected an ISO 8601 UTC epoch ({e})", file.epoch_utc)))?;
     let duration_s = c.positive("duration_s", file.duration_s, "a positive duration in s")?;
     let output_interval_s = c.positive("output_interval_s", file.output_interval_s, "a positive interval in s")?;
+    let safety = safety(&c, &file.safety)?;
+    let rows = (duration_s / output_interval_s).ceil() + 1.0;
+    if rows > safety.max_output_rows as f64 {
+        return Err(c.error(
+            "output_interval_s",
+            format!(
+                "got {output_interval_s} s over {duration_s} s: {rows:.3e} output rows, above safety.max_output_rows = {} (raise it to write them)",
+                safety.max_output_rows
+            ),
+        ));
+    }
     let gravity = gravity(&c, file.gravity.model, file.gravity.degree)?;
     let integrator = integrator(&c, &file.integrator)?;
+    if let Method::Rk4 { step } = integrator {
+        let steps = output_interval_s.min(duration_s) / step;
+        if steps > safety.max_steps_per_output as f64 {
+            return Err(c.error(
+                "integrator.step_s",
+                format!(
+                    "got {step} s: {steps:.3e} steps per output interval, above safety.max_steps_per_output = {}",
+                    safety.max_steps_per_output
+                ),
+            ));
+        }
+    }
 
+    let control_period_s =
+        c.positive("control_period_s", file.control_period_s.unwrap_or(1.0), "a tick period in s")?;
     let chief_spacecraft = spacecraft(&c, "chief.spacecraft", &file.chief.spacecraft)?;
     let chief = Chief {
         elements: orbit(&c, &file.chief.orbit)?,
@@ -101,34 +95,90 @@ pub fn validate(file: ScenarioFile, source: &str) -> Result<Scenario, ScenarioEr
         if name == "chief" || deputies.iter().any(|d| d.name == name) {
             return Err(c.error(&key("name"), format!("got {name:?}, expected a name not used by another spacecraft")));
         }
+        let spacecraft = match &raw.spacecraft {
+            Some(s) => spacecraft(&c, &key("spacecraft"), s)?,
+            None => chief_spacecraft.clone(),
+        };
+        let attitude = attitude(&c, &key("attitude"), &raw.attitude)?;
+        let rate = attitude.angular_velocity_body.norm();
+        if rate > safety.max_angular_rate_rad_s {
+            return Err(c.error(
+                &key("attitude.angular_velocity_deg_s"),
+                format!(
+                    "{:.3} deg/s is above safety.max_angular_rate_rad_s ({} rad/s): the run would stop at once",
+                    rate.to_degrees(),
+                    safety.max_angular_rate_rad_s
+                ),
+            ));
+        }
+        let actuation = ActuationModel::ideal_wrench();
+        let control = match &raw.control {
+            Some(control) => Some(super::control::deputy_control(
+                &c,
+                &format!("deputy[{index}]"),
+                raw.guidance.as_ref(),
+                control,
+                &super::control::Defaults {
+                    epoch_tt_s: crate::astro::time::tt_seconds_past_j2000(&epoch),
+                    mu_m3_s2: GM_EARTH,
+                    spacecraft: &spacecraft,
+                    actuation: &actuation,
+                    period_s: control_period_s,
+                },
+            )?),
+            None if raw.guidance.is_some() => {
+                return Err(c.error(&key("guidance"), "given without [deputy.control]: guidance needs a controller"));
+            }
+            None => None,
+        };
         deputies.push(Deputy {
             name,
-            position_hill_m: c.vector(&key("position_hill_m"), raw.position_hill_m)?,
-            velocity_hill_m_s: c.vector(&key("velocity_hill_m_s"), raw.velocity_hill_m_s)?,
-            spacecraft: match &raw.spacecraft {
-                Some(s) => spacecraft(&c, &key("spacecraft"), s)?,
-                None => chief_spacecraft.clone(),
-            },
-            attitude: attitude(&c, &key("attitude"), &raw.attitude)?,
-            control: match &raw.control {
-                Some(control) => Some(super::control::deputy_control(
-                    &c,
-                    &format!("deputy[{index}]"),
-                    raw.guidance.as_ref(),
-                    control,
-                    crate::astro::time::tt_seconds_past_j2000(&epoch),
-                )?),
-                None if raw.guidance.is_some() => {
-                    return Err(
-                        c.error(&key("guidance"), "given without [deputy.control]: guidance needs a controller")
-                    );
-                }
-                None => None,
-            },
+            position_hill_m: c.vector(&key("position_hill_m"), &raw.position_hill_m)?,
+            velocity_hill_m_s: c.vector(&key("velocity_hill_m_s"), &raw.velocity_hill_m_s)?,
+            spacecraft,
+            attitude,
+            actuation,
+            control,
         });
     }
-    let control_period_s =
-        c.positive("control_period_s", file.control_period_s.unwrap_or(1.0), "a tick period in s")?;
+    // The initial separations against the keep-out and the range limit.
+    for (i, d) in deputies.iter().enumerate() {
+        let key = format!("deputy[{i}].position_hill_m");
+        let range = d.position_hill_m.norm();
+        if range > safety.max_range_m {
+            return Err(c.error(
+                &key,
+                format!(
+                    "the deputy starts {range:.3} m from the chief, beyond safety.max_range_m ({} m)",
+                    safety.max_range_m
+                ),
+            ));
+        }
+        let closest = std::iter::once(("the chief".to_string(), range))
+            .chain(deputies[..i].iter().map(|o| (o.name.clone(), (o.position_hill_m - d.position_hill_m).norm())))
+            .find(|(_, r)| *r < safety.keep_out_radius_m);
+        if let Some((other, r)) = closest {
+            return Err(c.error(
+                &key,
+                format!(
+                    "the deputy starts {r:.3} m from {other}, inside safety.keep_out_radius_m ({} m)",
+                    safety.keep_out_radius_m
+                ),
+            ));
+        }
+    }
+    if deputies.iter().any(|d| d.control.is_some()) {
+        let ticks = (duration_s / control_period_s).ceil();
+        if ticks > safety.max_ticks as f64 {
+            return Err(c.error(
+                "control_period_s",
+                format!(
+                    "got {control_period_s} s over {duration_s} s: {ticks:.3e} ticks, above safety.max_ticks = {} (raise it to run them)",
+                    safety.max_ticks
+                ),
+            ));
+        }
+    }
 
     Ok(Scenario {
         name,
@@ -141,6 +191,35 @@ pub fn validate(file: ScenarioFile, source: &str) -> Result<Scenario, ScenarioEr
         chief,
         deputies,
         control_period_s,
+        safety,
+    })
+}
+
+fn safety(c: &Checker, s: &SafetySection) -> Result<Safety, ScenarioError> {
+    let key = |field: &str| format!("safety.{field}");
+    let count = |field: &str, value: Option<u64>, default: u64| -> Result<u64, ScenarioError> {
+        match value {
+            Some(0) => Err(c.error(&key(field), "got 0, expected a count ≥ 1")),
+            Some(v) => Ok(v),
+            None => Ok(default),
+        }
+    };
+    Ok(Safety {
+        keep_out_radius_m: c.non_negative(
+            &key("keep_out_radius_m"),
+            s.keep_out_radius_m.unwrap_or(DEFAULT_KEEP_OUT_RADIUS_M),
+            "a distance in m (0: no keep-out)",
+        )?,
+        max_angular_rate_rad_s: c.positive(
+            &key("max_angular_rate_rad_s"),
+            s.max_angular_rate_rad_s.unwrap_or(DEFAULT_MAX_ANGULAR_RATE_RAD_S),
+            "a rate in rad/s",
+        )?,
+        max_range_m: c.positive(&key("max_range_m"), s.max_range_m.unwrap_or(DEFAULT_MAX_RANGE_M), "a range in m")?,
+        max_steps_per_output: count("max_steps_per_output", s.max_steps_per_output, DEFAULT_MAX_STEPS_PER_OUTPUT)?,
+        max_output_rows: count("max_output_rows", s.max_output_rows, DEFAULT_MAX_OUTPUT_ROWS)?,
+        max_ticks: count("max_ticks", s.max_ticks, DEFAULT_MAX_TICKS)?,
+        max_wall_s: s.max_wall_s.map(|v| c.positive(&key("max_wall_s"), v, "a time in s")).transpose()?,
     })
 }
 
@@ -181,11 +260,13 @@ fn integrator(c: &Checker, s: &IntegratorSection) -> Result<Method, ScenarioErro
     let optional = |field: &str, value: Option<f64>, what: &str| -> Result<Option<f64>, ScenarioError> {
         value.map(|v| c.positive(&key(field), v, what)).transpose()
     };
+    let (lo, hi) = TOLERANCE_RANGE;
+    let tolerance = |field: &str, value: Option<f64>, default: f64| -> Result<f64, ScenarioError> {
+        value.map_or(Ok(default), |v| c.within(&key(field), v, lo, hi, "a tolerance"))
+    };
     let tolerances = Tolerances {
-        relative: optional("relative_tolerance", s.relative_tolerance, "a positive tolerance")?
-            .unwrap_or(DEFAULT_RELATIVE_TOLERANCE),
-        absolute: optional("absolute_tolerance", s.absolute_tolerance, "a positive tolerance")?
-            .unwrap_or(DEFAULT_ABSOLUTE_TOLERANCE),
+        relative: tolerance("relative_tolerance", s.relative_tolerance, DEFAULT_RELATIVE_TOLERANCE)?,
+        absolute: tolerance("absolute_tolerance", s.absolute_tolerance, DEFAULT_ABSOLUTE_TOLERANCE)?,
         initial_step: optional("initial_step_s", s.initial_step_s, "a positive step in s")?,
         max_step: optional("max_step_s", s.max_step_s, "a positive step in s")?,
     };
@@ -225,6 +306,18 @@ fn orbit(c: &Checker, o: &OrbitSection) -> Result<ClassicalElements, ScenarioErr
                 "expected either semi_major_axis_km and eccentricity, or perigee_altitude_km and apogee_altitude_km",
             )),
         };
+    let apoapsis = a * (1.0 + e);
+    if apoapsis.is_nan() || apoapsis > MAX_APOAPSIS_M {
+        let field = if o.semi_major_axis_km.is_some() { "semi_major_axis_km" } else { "apogee_altitude_km" };
+        return Err(c.error(
+            &key(field),
+            format!(
+                "the apoapsis radius is {:.4e} km, expected one inside the Earth's Hill sphere ({:.1e} km): beyond it the chief does not orbit the Earth",
+                apoapsis / 1e3,
+                MAX_APOAPSIS_M / 1e3
+            ),
+        ));
+    }
     let perigee_altitude_km = (a * (1.0 - e) - R_EARTH) / 1e3;
     if perigee_altitude_km <= 0.0 {
         return Err(c.error(
@@ -248,18 +341,20 @@ fn orbit(c: &Checker, o: &OrbitSection) -> Result<ClassicalElements, ScenarioErr
 
 fn spacecraft(c: &Checker, key: &str, s: &SpacecraftSection) -> Result<Spacecraft, ScenarioError> {
     let mass_kg = c.positive(&format!("{key}.mass_kg"), s.mass_kg, "a positive mass in kg")?;
-    let inertia_key = format!("{key}.inertia_kg_m2");
-    for (i, row) in s.inertia_kg_m2.iter().enumerate() {
-        c.vector(&format!("{inertia_key}[{i}]"), *row)?;
-    }
-    let inertia = Matrix3::from_fn(|i, j| s.inertia_kg_m2[i][j]);
-    validate_inertia(&inertia).map_err(|e| c.error(&inertia_key, format!("got {:?}: {e}", s.inertia_kg_m2)))?;
-    Ok(Spacecraft { mass_kg, inertia_kg_m2: inertia })
+    let inertia_kg_m2 = inertia(c, &format!("{key}.inertia_kg_m2"), &s.inertia_kg_m2)?;
+    Ok(Spacecraft { mass_kg, inertia_kg_m2 })
+}
+
+/// A checked inertia matrix (also used by `[deputy.control.model]`).
+pub(super) fn inertia(c: &Checker, key: &str, rows: &[Vec<f64>]) -> Result<nalgebra::Matrix3<f64>, ScenarioError> {
+    let inertia = c.matrix(key, rows)?;
+    validate_inertia(&inertia).map_err(|e| c.error(key, format!("got {rows:?}: {e}")))?;
+    Ok(inertia)
 }
 
 fn attitude(c: &Checker, key: &str, s: &AttitudeSection) -> Result<InitialAttitude, ScenarioError> {
-    let sigma = c.vector(&format!("{key}.mrp"), s.mrp)?;
-    let rate = c.vector(&format!("{key}.angular_velocity_deg_s"), s.angular_velocity_deg_s)?;
+    let sigma = c.vector_or_zero(&format!("{key}.mrp"), s.mrp.as_ref())?;
+    let rate = c.vector_or_zero(&format!("{key}.angular_velocity_deg_s"), s.angular_velocity_deg_s.as_ref())?;
     Ok(InitialAttitude {
         reference: match s.reference {
             AttitudeReferenceKind::Eci => AttitudeReference::Eci,

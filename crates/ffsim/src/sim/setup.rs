@@ -29,11 +29,12 @@ pub fn gravity_model(model: GravityModel) -> Gravity {
 /// The truth model and the flat initial state of a scenario.
 pub fn build(scenario: &Scenario) -> Result<(FormationDynamics, Vec<f64>), SimError> {
     let gravity = gravity_model(scenario.gravity);
-    let (r, v) =
-        scenario.chief.elements.to_cartesian(gravity.mu()).map_err(|e| SimError::Setup(format!("chief orbit: {e}")))?;
+    let orbit_error = |detail: String| SimError::ChiefOrbit { source_name: scenario.source.clone(), detail };
+    let (r, v) = scenario.chief.elements.to_cartesian(gravity.mu()).map_err(|e| orbit_error(e.to_string()))?;
     let acceleration = gravity.acceleration_at(&r);
-    let hill = HillFrame::new(&r, &v, &acceleration, &Vector3::zeros())
-        .ok_or_else(|| SimError::Setup("chief orbit is rectilinear: no Hill frame".into()))?;
+    let hill = HillFrame::new(&r, &v, &acceleration, &Vector3::zeros()).ok_or_else(|| {
+        orbit_error(format!("the initial state r = {r:?} m, v = {v:?} m/s has no Hill frame (r × v = 0)"))
+    })?;
 
     let mut bodies = vec![body("chief", &scenario.chief.spacecraft)];
     let mut truths = vec![truth(r, v, &scenario.chief.spacecraft, &scenario.chief.attitude, &hill)];
@@ -52,10 +53,8 @@ pub fn build(scenario: &Scenario) -> Result<(FormationDynamics, Vec<f64>), SimEr
 }
 
 fn body(name: &str, spacecraft: &Spacecraft) -> SpacecraftBody {
-    let inertia_inverse = spacecraft
-        .inertia_kg_m2
-        .try_inverse()
-        .unwrap_or_else(|| unreachable!("inertia of {name} was validated positive definite"));
+    let inertia_inverse = crate::dynamics::rigid_body::validate_inertia(&spacecraft.inertia_kg_m2)
+        .unwrap_or_else(|e| unreachable!("inertia of {name} was validated: {e}"));
     SpacecraftBody { name: name.to_string(), inertia_body: spacecraft.inertia_kg_m2, inertia_inverse }
 }
 

@@ -38,14 +38,9 @@ angular_velocity_deg_s = [0.5, -0.2, 1.0]
     Scenario::from_toml(&text, "unit.toml").unwrap()
 }
 
-#[test]
-fn output_times_land_on_the_duration() {
-    let times: Vec<f64> = output_times(600.0, 60.0).collect();
-    assert_eq!(times.len(), 11);
-    assert_eq!(times[10], 600.0);
-    assert_eq!(output_times(100.0, 30.0).collect::<Vec<_>>(), vec![0.0, 30.0, 60.0, 90.0, 100.0]);
-    assert_eq!(output_times(0.3, 0.1).collect::<Vec<_>>().len(), 4);
-    assert_eq!(output_times(10.0, 60.0).collect::<Vec<_>>(), vec![0.0, 10.0]);
+/// `run_to_directory` with no interrupt and no progress display.
+fn write(s: &Scenario, dir: &std::path::Path) -> Result<RunSummary, SimError> {
+    run_to_directory(s, dir, &RunOptions::default(), &mut |_| {})
 }
 
 #[test]
@@ -115,9 +110,9 @@ fn numerical_failure_keeps_rows_and_reports_the_time() {
         "[[deputy]]\nname = \"doomed\"\nposition_hill_m = [{}, 0.0, 0.0]\nvelocity_hill_m_s = [0.0, 0.0, 0.0]",
         -r_chief
     );
-    let s = scenario(&bad, "");
+    let s = scenario(&bad, "[safety]\nmax_range_m = 1e8");
     let dir = std::env::temp_dir().join(format!("ffsim-sim-failure-{}", std::process::id()));
-    let summary = run_to_directory(&s, &dir).unwrap();
+    let summary = write(&s, &dir).unwrap();
     assert_eq!(summary.status, RunStatus::Failed);
     let error = summary.error.clone().unwrap();
     assert!(error.contains("underflow") && error.contains("t = 0"), "{error}");
@@ -134,7 +129,7 @@ fn numerical_failure_keeps_rows_and_reports_the_time() {
 fn writes_trajectory_and_summary() {
     let s = scenario("", "[integrator]\nmethod = \"rk4\"\nstep_s = 10.0");
     let dir = std::env::temp_dir().join(format!("ffsim-sim-ok-{}", std::process::id()));
-    let summary = run_to_directory(&s, &dir).unwrap();
+    let summary = write(&s, &dir).unwrap();
     assert_eq!(summary.status, RunStatus::Completed);
     let csv = std::fs::read_to_string(dir.join("trajectory.csv")).unwrap();
     assert_eq!(csv.lines().count(), 1 + summary.output_rows);
@@ -145,4 +140,42 @@ fn writes_trajectory_and_summary() {
     assert_eq!(json["deputies"][0]["name"], "d1");
     assert!(summary.to_text().contains("d1: range"));
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// An output folder is written safely: the summary says "running" before
+/// the run (so an old summary is never taken for the new run's) and is
+/// replaced at the end; a symbolic link planted at trajectory.csv is
+/// replaced, not followed; an unwritable folder fails before the run.
+#[test]
+fn outputs_are_written_safely() {
+    let s = scenario("", "[integrator]\nmethod = \"rk4\"\nstep_s = 10.0");
+    let dir = std::env::temp_dir().join(format!("ffsim-sim-safe-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    // An old run's summary and a planted link to a file that must survive.
+    std::fs::write(dir.join("summary.json"), "{\"status\": \"completed\", \"output_rows\": 1441}").unwrap();
+    let victim = dir.join("victim.txt");
+    std::fs::write(&victim, "keep me").unwrap();
+    #[cfg(unix)]
+    std::os::unix::fs::symlink(&victim, dir.join("trajectory.csv")).unwrap();
+    let mut seen_running = false;
+    let summary = run_to_directory(&s, &dir, &RunOptions::default(), &mut |_| {
+        let text = std::fs::read_to_string(dir.join("summary.json")).unwrap();
+        seen_running |= text.contains("\"status\": \"running\"");
+    })
+    .unwrap();
+    assert!(seen_running, "summary.json says running while the run goes");
+    assert_eq!(summary.status, RunStatus::Completed);
+    assert_eq!(std::fs::read_to_string(&victim).unwrap(), "keep me", "the link was not followed");
+    assert!(!std::fs::symlink_metadata(dir.join("trajectory.csv")).unwrap().file_type().is_symlink());
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    assert_eq!((json["status"].as_str(), json["output_rows"].as_u64()), (Some("completed"), Some(10)));
+    std::fs::remove_dir_all(&dir).unwrap();
+    // A folder that cannot be created (a file is in the way): an error
+    // before any run.
+    let blocker = std::env::temp_dir().join(format!("ffsim-sim-blocker-{}", std::process::id()));
+    std::fs::write(&blocker, "").unwrap();
+    assert!(matches!(write(&s, &blocker.join("out")), Err(SimError::Io { .. })));
+    std::fs::remove_file(&blocker).unwrap();
 }

@@ -9,7 +9,7 @@
 // like the tableau formulas they implement.
 #![allow(clippy::needless_range_loop)]
 
-use super::{first_non_finite, rk87_tableau, IntegrationError, OdeSystem, Statistics, Tolerances};
+use super::{first_non_finite, rk87_tableau, Guard, IntegrationError, OdeSystem, Statistics, Tolerances};
 
 /// An explicit embedded Runge–Kutta pair with `S` stages.
 #[derive(Debug)]
@@ -113,12 +113,14 @@ impl<const S: usize> Embedded<S> {
         y: &mut [f64],
         t_end: f64,
         stats: &mut Statistics,
+        guard: &mut Guard,
     ) -> Result<(), IntegrationError> {
         let tab = self.tableau;
         let exponent = -1.0 / f64::from(tab.low_order + 1);
         let direction = (t_end - *t).signum();
         let mut first_stage_valid = false;
         while *t != t_end {
+            guard.step(*t)?;
             if !first_stage_valid {
                 system.derivative(*t, y, &mut self.k[0])?;
                 stats.evaluations += 1;

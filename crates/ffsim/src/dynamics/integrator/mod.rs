@@ -11,6 +11,12 @@
 //! the next; the FSAL stage does not (the right-hand side may change at the
 //! boundary).
 //!
+//! A run can bound the work of an interval ([`Limits`]): a cap on the steps
+//! since the last [`Integrator::reset_step_count`] (the runner resets it at
+//! every output time, so a diverging solution that makes the adaptive step
+//! collapse stops instead of crawling), an interrupt flag (Ctrl-C) and a
+//! wall-clock deadline, checked at every step.
+//!
 //! Error control (Hairer, Nørsett & Wanner, *Solving ODEs I*, §II.4):
 //! `err = √(mean((ê_i / (atol + rtol·max(|y_i|, |ŷ_i|)))²))`, step accepted
 //! when err ≤ 1, new step `h·clamp(0.9·err^(−1/(q+1)), 0.2, 5)` with q the
@@ -21,6 +27,9 @@ mod embedded;
 mod rk4;
 mod rk87_tableau;
 
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+use std::time::Instant;
 use thiserror::Error;
 
 /// A first-order ODE system `ẏ = f(t, y)` on a flat state vector.
@@ -78,6 +87,69 @@ pub enum IntegrationError {
     /// A configuration value is unusable.
     #[error("invalid integrator setting: {0}")]
     InvalidSetting(String),
+    /// More steps than [`Limits::max_steps`] since the last reset.
+    #[error("{steps} integrator steps since the last output without reaching it, at t = {t} s (the limit: the solution is diverging or stiff)")]
+    StepLimit {
+        /// Time reached, s.
+        t: f64,
+        /// Steps taken since the last reset.
+        steps: u64,
+    },
+    /// The interrupt flag was raised.
+    #[error("interrupted at t = {t} s")]
+    Interrupted {
+        /// Time reached, s.
+        t: f64,
+    },
+    /// The wall-clock deadline passed.
+    #[error("wall-clock limit reached at t = {t} s")]
+    Deadline {
+        /// Time reached, s.
+        t: f64,
+    },
+}
+
+/// Bounds on the work of an integration (module documentation).
+#[derive(Debug, Clone, Default)]
+pub struct Limits {
+    /// Steps (accepted and rejected) allowed between two
+    /// [`Integrator::reset_step_count`] calls.
+    pub max_steps: Option<u64>,
+    /// Stop when this becomes true.
+    pub interrupt: Option<Arc<AtomicBool>>,
+    /// Stop after this instant.
+    pub deadline: Option<Instant>,
+}
+
+/// What the engines check at each step.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Guard {
+    limits: Limits,
+    steps: u64,
+}
+
+impl Guard {
+    /// One more step from time `t`: an error if a limit is reached.
+    fn step(&mut self, t: f64) -> Result<(), IntegrationError> {
+        self.steps += 1;
+        if let Some(max) = self.limits.max_steps {
+            if self.steps > max {
+                return Err(IntegrationError::StepLimit { t, steps: self.steps - 1 });
+            }
+        }
+        if let Some(flag) = &self.limits.interrupt {
+            if flag.load(Ordering::Relaxed) {
+                return Err(IntegrationError::Interrupted { t });
+            }
+        }
+        // The clock every 64 steps (reading it costs about 20 ns).
+        if let Some(deadline) = self.limits.deadline {
+            if self.steps % 64 == 1 && Instant::now() >= deadline {
+                return Err(IntegrationError::Deadline { t });
+            }
+        }
+        Ok(())
+    }
 }
 
 /// Tolerances of the adaptive methods.
@@ -124,6 +196,7 @@ pub struct Statistics {
 pub struct Integrator {
     engine: Engine,
     stats: Statistics,
+    guard: Guard,
 }
 
 #[derive(Debug, Clone)]
@@ -152,7 +225,17 @@ impl Integrator {
                 Engine::Pd87(embedded::Embedded::new(&embedded::RK87, tol, dimension))
             }
         };
-        Ok(Self { engine, stats: Statistics::default() })
+        Ok(Self { engine, stats: Statistics::default(), guard: Guard::default() })
+    }
+
+    /// Bound the work of the next intervals ([`Limits`]).
+    pub fn set_limits(&mut self, limits: Limits) {
+        self.guard.limits = limits;
+    }
+
+    /// Start counting steps for [`Limits::max_steps`] afresh.
+    pub fn reset_step_count(&mut self) {
+        self.guard.steps = 0;
     }
 
     /// Integrate `y` from `*t` to exactly `t_end` (either direction), leaving
@@ -167,10 +250,11 @@ impl Integrator {
         if !t_end.is_finite() {
             return Err(IntegrationError::InvalidSetting(format!("end time {t_end} is not finite")));
         }
+        let guard = &mut self.guard;
         match &mut self.engine {
-            Engine::Rk4(e) => e.advance(system, t, y, t_end, &mut self.stats),
-            Engine::Dp54(e) => e.advance(system, t, y, t_end, &mut self.stats),
-            Engine::Pd87(e) => e.advance(system, t, y, t_end, &mut self.stats),
+            Engine::Rk4(e) => e.advance(system, t, y, t_end, &mut self.stats, guard),
+            Engine::Dp54(e) => e.advance(system, t, y, t_end, &mut self.stats, guard),
+            Engine::Pd87(e) => e.advance(system, t, y, t_end, &mut self.stats, guard),
         }
     }
 

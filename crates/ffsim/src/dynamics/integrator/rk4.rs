@@ -1,6 +1,6 @@
 //! Classical fourth-order Runge–Kutta (Kutta 1901; Hairer et al. table II.1.2).
 
-use super::{first_non_finite, IntegrationError, OdeSystem, Statistics};
+use super::{first_non_finite, Guard, IntegrationError, OdeSystem, Statistics};
 
 #[derive(Debug, Clone)]
 pub(super) struct Rk4 {
@@ -21,6 +21,7 @@ impl Rk4 {
         y: &mut [f64],
         t_end: f64,
         stats: &mut Statistics,
+        guard: &mut Guard,
     ) -> Result<(), IntegrationError> {
         let span = t_end - *t;
         if span == 0.0 {
@@ -33,6 +34,7 @@ impl Rk4 {
         let h = span / steps as f64;
         for n in 0..steps {
             let ts = t0 + h * n as f64;
+            guard.step(ts)?;
             let [k1, k2, k3, k4] = &mut self.k;
             system.derivative(ts, y, k1)?;
             for i in 0..y.len() {

@@ -1,6 +1,9 @@
 use super::embedded::{Tableau, RK87};
 use super::*;
 use crate::astro::constants::GM_EARTH;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+use std::time::Instant;
 
 /// Two-body problem, state [r, v] in m and m/s; records the latest time seen.
 struct Kepler {
@@ -200,4 +203,42 @@ fn failures_are_reported_not_panics() {
     assert!(matches!(integ.advance(&mut Blows, &mut t, &mut y, 10.0), Err(IntegrationError::Derivative(_))));
     assert_eq!(t, 5.0);
     assert!(Integrator::new(Method::Rk4 { step: -1.0 }, 1).is_err());
+}
+
+/// The step cap stops an interval that would take too many steps (an RK4
+/// step of 1e-300 s used to run forever), and counts afresh after a reset;
+/// a raised interrupt flag stops the next step; a past deadline too.
+#[test]
+fn limits_stop_the_integration() {
+    let (y0, period) = initial_state();
+    let mut sys = Kepler { max_time_seen: 0.0 };
+    let mut integ = Integrator::new(Method::Rk4 { step: 1e-300 }, 6).unwrap();
+    integ.set_limits(Limits { max_steps: Some(1000), ..Default::default() });
+    let (mut t, mut y) = (0.0, y0.clone());
+    let err = integ.advance(&mut sys, &mut t, &mut y, period).unwrap_err();
+    assert!(matches!(err, IntegrationError::StepLimit { steps: 1000, .. }), "{err}");
+    assert!(err.to_string().contains("1000 integrator steps"));
+
+    let mut integ = Integrator::new(Method::PrinceDormand87(tight()), 6).unwrap();
+    integ.set_limits(Limits { max_steps: Some(50), ..Default::default() });
+    let (mut t, mut y) = (0.0, y0.clone());
+    for k in 1..=4 {
+        integ.reset_step_count();
+        integ.advance(&mut sys, &mut t, &mut y, period * k as f64 / 4.0).unwrap();
+    }
+    integ.reset_step_count();
+    assert!(matches!(integ.advance(&mut sys, &mut t, &mut y, 100.0 * period), Err(IntegrationError::StepLimit { .. })));
+
+    let flag = Arc::new(AtomicBool::new(true));
+    let mut integ = Integrator::new(Method::Rk4 { step: 1.0 }, 6).unwrap();
+    integ.set_limits(Limits { interrupt: Some(flag.clone()), ..Default::default() });
+    let (mut t, mut y) = (0.0, y0.clone());
+    assert_eq!(integ.advance(&mut sys, &mut t, &mut y, 10.0), Err(IntegrationError::Interrupted { t: 0.0 }));
+    flag.store(false, Ordering::Relaxed);
+    integ.advance(&mut sys, &mut t, &mut y, 10.0).unwrap();
+
+    let mut integ = Integrator::new(Method::Rk4 { step: 1.0 }, 6).unwrap();
+    integ.set_limits(Limits { deadline: Some(Instant::now()), ..Default::default() });
+    let (mut t, mut y) = (0.0, y0);
+    assert!(matches!(integ.advance(&mut sys, &mut t, &mut y, 10.0), Err(IntegrationError::Deadline { .. })));
 }

@@ -1,6 +1,14 @@
-//! Control (DESIGN §6.2–6.3): the state-dependent coefficient (SDC) models
-//! of the coupled orbit and attitude control system ([`sdc`]) and the SDRE
-//! controller built on them ([`sdre`]).
+//! Control (DESIGN §6.3): the SDRE controller built on the SDC model of
+//! [`crate::gnc::model::sdc`] ([`sdre`]), with its parts: the feed-forward
+//! ([`feedforward`]), the controllability margin ([`margin`]), the
+//! closed-loop rates of a gain ([`bandwidth`]) and the wall time of the
+//! updates ([`timing`]).
 
-pub mod sdc;
+pub mod bandwidth;
+pub mod feedforward;
+pub mod margin;
 pub mod sdre;
+pub mod timing;
+
+pub use bandwidth::LoopRates;
+pub use sdre::{Design, GainFailure, SdreController, SdreSettings, SdreSetupError, SdreWeights, TickOutcome};

@@ -1,39 +1,53 @@
 //! The SDRE controller of one deputy (DESIGN §6.3): at each gain update the
 //! SDC model at the current state, scaled ([`Scaling`]), its controllability
-//! checked, the CARE `ÃᵀP + PÃ − PB̃R̃⁻¹B̃ᵀP + Q̃ = 0` solved warm-started from
-//! the previous update's P ([`riccati::newton::WarmCare`]), and the gain
+//! checked ([`margin`](super::margin)), the CARE
+//! `ÃᵀP + PÃ − PB̃R̃⁻¹B̃ᵀP + Q̃ = 0` solved warm-started from the previous
+//! update's P ([`riccati::newton::WarmCare`]), and the gain
 //! `K = U R̃⁻¹B̃ᵀP S⁻¹`; at every tick `u = u_ff − K x` with the feed-forward
-//! that cancels the drift, `B u_ff = −d`.
+//! that cancels the drift, `B u_ff = −d` ([`feedforward`](super::feedforward)).
+//! The input width N is the actuation model's (6 for the ideal wrench).
 //!
 //! Timing: the gain is recomputed every `update_every` ticks and held in
 //! between; with `delay` a gain computed at one tick is applied from the next
-//! (the computation takes a tick); the wall time of every update is kept.
+//! (the computation takes a tick); the wall time of every update is kept
+//! ([`UpdateTimes`]).
 //!
 //! Failures never reach the loop: an update whose model is not controllable
 //! (margin below the tolerance), whose CARE has no stabilising solution or
-//! whose gain is not finite keeps the last good gain and records an
-//! [`SdreEvent`] with the time and the reason. Before the first good gain
-//! the command is the feed-forward alone.
+//! whose gain is not finite keeps the last good gain and is reported as a
+//! [`GainFailure`]. Before the first good gain the command is the
+//! feed-forward alone; a non-finite command is replaced by zero.
 //!
-//! Controllability with a margin, cheaply: the model is a fully actuated
-//! second-order system (ė_p = e_v, σ̇ = ¼B(σ)δω with B(σ) invertible, and
-//! the inputs entering only e_v and δω), so (A, B) is controllable exactly
-//! when the 6 × 6 actuated block F of B (rows e_v, δω) has full rank; the
-//! integral states are chains of integrators of controllable positions,
-//! which keeps it so. The margin is σ_min(F̃)/σ_max(F̃) of the scaled block,
-//! a few microseconds where the PBH test ([`riccati::structure`]) takes
-//! 150 µs at order 12; the PBH test runs only to explain a failed update.
+//! Designs ([`Design`]): the SDRE; the textbook linear baseline `Lqr` — one
+//! constant gain, designed at the first tick on the model linearised at the
+//! reference (the chief's orbit at that tick: Tschauner–Hempel, or
+//! Clohessy–Wiltshire for a circular chief; zero attitude error about the
+//! target frame with its rates at that tick), and that same linear model's
+//! feed-forward along the current reference; and `LqrScheduled`, the gain
+//! re-designed at each update on the model linearised at the chief at that
+//! time, with the SDRE's nonlinear feed-forward at the current state (it
+//! separates what the state-dependent gain brings from what the nonlinear
+//! feed-forward brings).
+//!
+//! After its first gain update a tick allocates nothing (tested with a
+//! counting allocator in `tests/allocation.rs`).
 
-use super::sdc::model::{DW, EV};
-use super::sdc::scaling::Scaling;
-use super::sdc::{ChiefMotion, SdcModel, SdcSystem, TargetState, INPUTS};
-use nalgebra::{DMatrix, DVector, Matrix3, Matrix6, Vector3};
+use super::feedforward::{drift_wrench, wrench_for, Feedforward};
+use super::margin::MarginWorkspace;
+use super::timing::UpdateTimes;
+use crate::gnc::model::sdc::model::EV;
+use crate::gnc::model::sdc::orbit::{self, OrbitCoefficients};
+use crate::gnc::model::sdc::scaling::Scaling;
+use crate::gnc::model::sdc::{ChiefMotion, SdcModel, SdcSystem};
+use crate::gnc::model::target::TargetState;
+use nalgebra::{DMatrix, DVector, Vector3};
 use riccati::newton::{NewtonOptions, WarmCare};
+use riccati::RiccatiError;
 use std::time::Instant;
 
 /// Characteristic sizes (Bryson's rule): `Q = diag(1/size²)` per state,
 /// `R = diag(1/size²)` per input, in the units a user thinks in.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct SdreWeights {
     /// Position error, m.
     pub position_m: f64,
@@ -46,30 +60,73 @@ pub struct SdreWeights {
     /// Integral states: the size of ∫x is size(x) × this, of ∫∫x size(x) ×
     /// this², s.
     pub integral_time_s: f64,
-    /// Force per body axis, N; 0 removes the force input (no authority).
-    pub force_n: f64,
-    /// Torque per body axis, N·m; 0 removes the torque input.
-    pub torque_n_m: f64,
+    /// Per input, in the input's unit (N, N·m, or a thruster's level); 0
+    /// removes the input (no authority).
+    pub input_sizes: DVector<f64>,
 }
 
-/// Which model the gain is designed on.
+impl SdreWeights {
+    /// Sizes for the ideal wrench: `force_n` per body axis (N) and
+    /// `torque_n_m` per body axis (N·m); 0 removes that input.
+    pub fn for_wrench(
+        position_m: f64,
+        velocity_m_s: f64,
+        attitude_rad: f64,
+        rate_rad_s: f64,
+        integral_time_s: f64,
+        force_n: f64,
+        torque_n_m: f64,
+    ) -> Self {
+        Self {
+            position_m,
+            velocity_m_s,
+            attitude_rad,
+            rate_rad_s,
+            integral_time_s,
+            input_sizes: DVector::from_row_slice(&[force_n, force_n, force_n, torque_n_m, torque_n_m, torque_n_m]),
+        }
+    }
+}
+
+/// Which model the gain is designed on (module documentation).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[non_exhaustive]
 pub enum Design {
     /// The SDC model at the current state (SDRE).
     #[default]
     Sdre,
-    /// The baseline: the same weights on the model linearised at the chief
-    /// (ρ = 0: Tschauner–Hempel, Clohessy–Wiltshire for a circular chief)
-    /// and at zero attitude and rate error (σ = 0, δω = 0, the body on the
-    /// target frame): a linear(-time-varying) LQR. The feed-forward is the
-    /// same as the SDRE's.
-    LinearLqr,
+    /// The textbook linear LQR: a constant gain and the linear model's
+    /// feed-forward.
+    Lqr,
+    /// A gain re-designed at each update on the model linearised at the
+    /// chief, with the SDRE's nonlinear feed-forward.
+    LqrScheduled,
+}
+
+impl Design {
+    /// As in a scenario file.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Self::Sdre => "sdre",
+            Self::Lqr => "lqr",
+            Self::LqrScheduled => "lqr_scheduled",
+        }
+    }
+}
+
+/// Where a known acceleration the SDC form leaves out is to be evaluated
+/// for this design's feed-forward: at the current state (SDRE and the
+/// scheduled LQR) or on the reference (the linear LQR).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FeedforwardPoint {
+    State,
+    Reference,
 }
 
 /// How the controller runs.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct SdreSettings {
-    /// SDRE or the linear LQR baseline.
+    /// SDRE or a linear baseline.
     pub design: Design,
     pub weights: SdreWeights,
     /// Gain recomputed every this many control ticks (≥ 1).
@@ -83,18 +140,34 @@ pub struct SdreSettings {
 }
 
 /// Why a gain update was not used.
-#[derive(Debug, Clone, PartialEq)]
-pub struct SdreEvent {
-    /// Simulation time of the update, s.
-    pub time_s: f64,
-    pub reason: String,
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum GainFailure {
+    #[error(
+        "not controllable: actuation margin {margin:.3e} below {tolerance:.1e} (an input without authority, or a layout that does not span force and torque)"
+    )]
+    NotControllable { margin: f64, tolerance: f64 },
+    #[error("CARE failed: {source}{pbh}")]
+    Riccati {
+        #[source]
+        source: RiccatiError,
+        /// The PBH stabilisability margin and worst eigenvalue, when computable.
+        pbh: String,
+    },
+    #[error("the gain is not finite")]
+    NonFiniteGain,
 }
 
 /// A bad setting (the controller cannot be built).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum SdreSetupError {
     #[error("weight `{0}` must be a finite size > 0, got {1}")]
     Weight(&'static str, f64),
+    #[error("input size {index} must be finite and ≥ 0, got {value}")]
+    InputSize { index: usize, value: f64 },
+    #[error("{sizes} input sizes for a model with {inputs} inputs")]
+    InputWidth { sizes: usize, inputs: usize },
     #[error("`update_every` must be at least 1")]
     UpdateEvery,
     #[error("the model's integral states are inconsistent (a double integral without its single one)")]
@@ -103,24 +176,30 @@ pub enum SdreSetupError {
     Setting(&'static str, f64),
 }
 
-/// One tick's output.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Command {
-    /// u = u_ff − K x: body force (N) and torque (N·m).
-    pub wrench: [f64; INPUTS],
-    /// The feed-forward part u_ff.
-    pub feedforward: [f64; INPUTS],
+/// What one tick did (the command itself is [`SdreController::input`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TickOutcome {
     /// Whether a gain update ran this tick (successful or not).
     pub updated: bool,
+    /// Why the update, if it ran, was not used.
+    pub failure: Option<GainFailure>,
+    /// The command was not finite and was replaced by zero.
+    pub non_finite_command: bool,
 }
 
 /// Zero the columns of B of inputs without authority.
-fn remove_absent_inputs(system: &mut SdcSystem, inputs_on: &[bool; INPUTS]) {
+fn remove_absent_inputs(system: &mut SdcSystem, inputs_on: &[bool]) {
     for (j, on) in inputs_on.iter().enumerate() {
         if !on {
             system.b.column_mut(j).fill(0.0);
         }
     }
+}
+
+/// The linear LQR's constant model: chief and target rates at its design tick.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct LinearReference {
+    orbit: OrbitCoefficients,
 }
 
 /// The controller's state across ticks.
@@ -129,28 +208,40 @@ pub struct SdreController {
     model: SdcModel,
     settings: SdreSettings,
     scaling: Scaling,
-    /// Q̃, R̃ (diagonal), R̃⁻¹.
+    /// Q̃, R̃⁻¹ (diagonal).
     q_scaled: DMatrix<f64>,
     r_inverse_scaled: DVector<f64>,
     /// Inputs present (size > 0).
-    inputs_on: [bool; INPUTS],
+    inputs_on: Vec<bool>,
+    feedforward: Feedforward,
     system: SdcSystem,
-    /// The linearised model of the LQR baseline.
+    /// The linearised model of the LQR designs.
     linear: SdcSystem,
+    linear_reference: Option<LinearReference>,
     scaled: SdcSystem,
     g_scaled: DMatrix<f64>,
+    margin: MarginWorkspace,
     warm: WarmCare,
     newton: NewtonOptions,
-    /// The last good P̃ (scaled), if any.
-    p_scaled: Option<DMatrix<f64>>,
+    /// The last good P̃ (scaled), if `has_p`.
+    p_scaled: DMatrix<f64>,
+    has_p: bool,
     k_scaled: DMatrix<f64>,
+    k_new: DMatrix<f64>,
     /// The gain in use (physical units) and the one waiting a tick (delay).
-    gain: Option<DMatrix<f64>>,
-    pending: Option<DMatrix<f64>>,
+    gain: DMatrix<f64>,
+    has_gain: bool,
+    pending: DMatrix<f64>,
+    has_pending: bool,
+    /// x = 0, for the linearised model.
+    zero_state: DVector<f64>,
+    /// The command of the last tick, its feed-forward part, K x.
+    input: DVector<f64>,
+    feedforward_input: DVector<f64>,
+    kx: DVector<f64>,
     ticks: u64,
-    events: Vec<SdreEvent>,
-    update_us: Vec<f64>,
-    failures: usize,
+    times: UpdateTimes,
+    failures: u64,
     /// Wall time spent building the SDC model at the ticks, s.
     build_s: f64,
 }
@@ -164,7 +255,7 @@ fn positive(name: &'static str, v: f64) -> Result<f64, SdreSetupError> {
 }
 
 impl SdreController {
-    /// A controller for `model` (its order fixes the gain's size).
+    /// A controller for `model` (its order and input width fix the gain's size).
     pub fn new(model: SdcModel, settings: SdreSettings) -> Result<Self, SdreSetupError> {
         if settings.update_every == 0 {
             return Err(SdreSetupError::UpdateEvery);
@@ -188,9 +279,13 @@ impl SdreController {
             positive("rate_rad_s", w.rate_rad_s)?,
         ];
         let tau = positive("integral_time_s", w.integral_time_s)?;
-        for (name, v) in [("force_n", w.force_n), ("torque_n_m", w.torque_n_m)] {
-            if !(v.is_finite() && v >= 0.0) {
-                return Err(SdreSetupError::Weight(name, v));
+        let inputs = model.inputs();
+        if w.input_sizes.len() != inputs {
+            return Err(SdreSetupError::InputWidth { sizes: w.input_sizes.len(), inputs });
+        }
+        for (index, &value) in w.input_sizes.iter().enumerate() {
+            if !(value.is_finite() && value >= 0.0) {
+                return Err(SdreSetupError::InputSize { index, value });
             }
         }
         let n = model.order();
@@ -198,55 +293,74 @@ impl SdreController {
         for (k, s) in sizes.iter().enumerate() {
             state_size.rows_mut(3 * k, 3).fill(*s);
         }
-        for (row, source) in model.integral_rows() {
+        for (row, source) in model.integral_rows().iter() {
             let s = state_size[source] * tau;
             state_size.rows_mut(row, 3).fill(s);
         }
-        let input_size = [w.force_n, w.force_n, w.force_n, w.torque_n_m, w.torque_n_m, w.torque_n_m];
-        let inputs_on = input_size.map(|s| s > 0.0);
+        let inputs_on: Vec<bool> = w.input_sizes.iter().map(|s| *s > 0.0).collect();
         let scaling = Scaling::for_model(&model, settings.scaling_time_s, w.position_m, sizes[2]);
         let q = DMatrix::from_diagonal(&state_size.map(|s| 1.0 / (s * s)));
         // An input without authority gets weight 1 and a zero column of B.
-        let r = DMatrix::from_diagonal(&DVector::from_iterator(
-            INPUTS,
-            input_size.iter().map(|&s| if s > 0.0 { 1.0 / (s * s) } else { 1.0 }),
-        ));
+        let r = DMatrix::from_diagonal(&w.input_sizes.map(|s| if s > 0.0 { 1.0 / (s * s) } else { 1.0 }));
         let (q_scaled, r_scaled) = scaling.scale_weights(&q, &r);
+        let feedforward = Feedforward::new(&model.actuation, &w.input_sizes);
         Ok(Self {
-            model,
-            settings,
             scaling,
             q_scaled,
             r_inverse_scaled: r_scaled.diagonal().map(|v| 1.0 / v),
             inputs_on,
-            system: SdcSystem::zeros(n),
-            linear: SdcSystem::zeros(n),
-            scaled: SdcSystem::zeros(n),
+            feedforward,
+            system: model.zero_system(),
+            linear: model.zero_system(),
+            linear_reference: None,
+            scaled: model.zero_system(),
             g_scaled: DMatrix::zeros(n, n),
+            margin: MarginWorkspace::new(inputs),
             warm: WarmCare::new(n),
             newton: NewtonOptions::default(),
-            p_scaled: None,
-            k_scaled: DMatrix::zeros(INPUTS, n),
-            gain: None,
-            pending: None,
+            p_scaled: DMatrix::zeros(n, n),
+            has_p: false,
+            k_scaled: DMatrix::zeros(inputs, n),
+            k_new: DMatrix::zeros(inputs, n),
+            gain: DMatrix::zeros(inputs, n),
+            has_gain: false,
+            pending: DMatrix::zeros(inputs, n),
+            has_pending: false,
+            zero_state: DVector::zeros(n),
+            input: DVector::zeros(inputs),
+            feedforward_input: DVector::zeros(inputs),
+            kx: DVector::zeros(inputs),
             ticks: 0,
-            events: Vec::new(),
-            update_us: Vec::new(),
+            times: UpdateTimes::default(),
             failures: 0,
             build_s: 0.0,
+            model,
+            settings,
         })
     }
 
-    /// The command for the state `x` (the model's order) at `time_s`.
-    pub fn command(&mut self, time_s: f64, chief: &ChiefMotion, target: &TargetState, x: &DVector<f64>) -> Command {
+    /// Where this design's feed-forward wants the known acceleration.
+    pub fn feedforward_point(&self) -> FeedforwardPoint {
+        if self.settings.design == Design::Lqr {
+            FeedforwardPoint::Reference
+        } else {
+            FeedforwardPoint::State
+        }
+    }
+
+    /// The command for the state `x` (the model's order) at `time_s`; see
+    /// [`Self::command_with`].
+    pub fn command(&mut self, time_s: f64, chief: &ChiefMotion, target: &TargetState, x: &DVector<f64>) -> TickOutcome {
         self.command_with(time_s, chief, target, x, &Vector3::zeros())
     }
 
-    /// [`SdreController::command`] with a known acceleration of the relative
-    /// motion (Hill axes, m/s²) that the Keplerian SDC form leaves out — the
-    /// differential J2 and the frame terms of a J2 chief
-    /// ([`crate::gnc::guidance::ChiefState::unmodelled_acceleration`]) — added
-    /// to the drift d, so the feed-forward compensates it.
+    /// One tick: the command u for the state `x`, with a known acceleration
+    /// of the relative motion (Hill axes, m/s²) that the Keplerian SDC form
+    /// leaves out — the differential J2 and the frame terms of a J2 chief
+    /// ([`crate::gnc::model::chief::ChiefView::unmodelled_acceleration`]) —
+    /// added to the drift d, so the feed-forward compensates it (evaluated
+    /// where [`Self::feedforward_point`] says). The command is then
+    /// [`Self::input`].
     pub fn command_with(
         &mut self,
         time_s: f64,
@@ -254,109 +368,138 @@ impl SdreController {
         target: &TargetState,
         x: &DVector<f64>,
         known_acceleration: &Vector3<f64>,
-    ) -> Command {
+    ) -> TickOutcome {
+        let _ = time_s;
         let started = Instant::now();
-        self.model.build(chief, target, x, &mut self.system);
-        for i in 0..3 {
-            self.system.d[EV + i] += known_acceleration[i];
+        // The linear LQR never uses the SDC model at the state.
+        if self.settings.design != Design::Lqr {
+            self.model.build(chief, target, x, &mut self.system);
+            for i in 0..3 {
+                self.system.d[EV + i] += known_acceleration[i];
+            }
+            remove_absent_inputs(&mut self.system, &self.inputs_on);
         }
         self.build_s += started.elapsed().as_secs_f64();
-        remove_absent_inputs(&mut self.system, &self.inputs_on);
-        if let Some(k) = self.pending.take() {
-            self.gain = Some(k);
+        if self.has_pending {
+            std::mem::swap(&mut self.gain, &mut self.pending);
+            self.has_pending = false;
+            self.has_gain = true;
         }
-        let updated = self.ticks.is_multiple_of(u64::from(self.settings.update_every));
+        let due = self.ticks.is_multiple_of(u64::from(self.settings.update_every));
+        // The linear LQR designs once (until a design succeeds).
+        let updated = due && !(self.settings.design == Design::Lqr && (self.has_gain || self.has_pending));
         self.ticks += 1;
+        let mut failure = None;
         if updated {
             let started = Instant::now();
-            if self.settings.design == Design::LinearLqr {
-                let origin = TargetState {
-                    position: Vector3::zeros(),
-                    velocity: Vector3::zeros(),
-                    acceleration: Vector3::zeros(),
-                    ..*target
-                };
-                self.model.build(chief, &origin, &DVector::zeros(x.len()), &mut self.linear);
-                remove_absent_inputs(&mut self.linear, &self.inputs_on);
+            if self.settings.design != Design::Sdre {
+                self.build_linear(chief, target);
             }
             let result = self.update();
-            self.update_us.push(started.elapsed().as_secs_f64() * 1e6);
+            self.times.record(started.elapsed().as_secs_f64() * 1e6);
             match result {
-                Ok(k) => {
+                Ok(()) => {
+                    let slot = if self.settings.delay { &mut self.pending } else { &mut self.gain };
+                    slot.copy_from(&self.k_new);
                     if self.settings.delay {
-                        self.pending = Some(k);
+                        self.has_pending = true;
                     } else {
-                        self.gain = Some(k);
+                        self.has_gain = true;
                     }
                 }
                 Err(reason) => {
                     self.failures += 1;
-                    self.events.push(SdreEvent { time_s, reason });
+                    failure = Some(reason);
                 }
             }
         }
-        let feedforward = self.feedforward();
-        let mut wrench = feedforward;
-        if let Some(k) = &self.gain {
-            let kx = k * x;
-            for (w, v) in wrench.iter_mut().zip(kx.iter()) {
-                *w -= v;
-            }
+        self.compute_feedforward(target, known_acceleration);
+        self.input.copy_from(&self.feedforward_input);
+        if self.has_gain {
+            self.kx.gemv(1.0, &self.gain, x, 0.0);
+            self.input -= &self.kx;
         }
-        if wrench.iter().any(|v| !v.is_finite()) {
-            self.events.push(SdreEvent { time_s, reason: "non-finite command replaced by zero".into() });
-            wrench = [0.0; INPUTS];
+        let non_finite_command = !self.input.iter().all(|v| v.is_finite());
+        if non_finite_command {
+            self.input.fill(0.0);
         }
-        Command { wrench, feedforward, updated }
+        TickOutcome { updated, failure, non_finite_command }
     }
 
-    /// u_ff with B u_ff = −d on the actuated rows, from the model just built:
-    /// B's force block is [HB]/m, so `F = −m[BH] d_ev = −m² B_evᵀ d_ev`, and
-    /// `τ = −J d_δω`; inputs without authority 0 (their columns of B are).
-    fn feedforward(&self) -> [f64; INPUTS] {
-        let d_ev = Vector3::new(self.system.d[EV], self.system.d[EV + 1], self.system.d[EV + 2]);
-        let d_dw = Vector3::new(self.system.d[DW], self.system.d[DW + 1], self.system.d[DW + 2]);
-        let b_force: Matrix3<f64> = self.system.b.fixed_view::<3, 3>(EV, 0).into_owned();
-        let m = self.model.mass;
-        let force = -(b_force.transpose() * d_ev) * (m * m);
-        let torque = -(self.model.body.inertia * d_dw);
-        let mut u = [force.x, force.y, force.z, torque.x, torque.y, torque.z];
-        for (v, on) in u.iter_mut().zip(self.inputs_on) {
-            if !on {
-                *v = 0.0;
-            }
+    /// The linearised model at the chief (ρ = 0) and zero attitude and rate
+    /// error, with this tick's chief and target rates; for the linear LQR,
+    /// its orbital block is kept as the constant model of its feed-forward.
+    fn build_linear(&mut self, chief: &ChiefMotion, target: &TargetState) {
+        let origin = TargetState {
+            position: Vector3::zeros(),
+            velocity: Vector3::zeros(),
+            acceleration: Vector3::zeros(),
+            ..*target
+        };
+        self.model.build(chief, &origin, &self.zero_state, &mut self.linear);
+        remove_absent_inputs(&mut self.linear, &self.inputs_on);
+        if self.settings.design == Design::Lqr {
+            self.linear_reference = Some(LinearReference { orbit: orbit::tschauner_hempel(chief) });
         }
-        u
     }
 
-    /// One gain update on the model already built; the gain or the reason.
-    fn update(&mut self) -> Result<DMatrix<f64>, String> {
-        let design = if self.settings.design == Design::LinearLqr { &self.linear } else { &self.system };
+    /// `feedforward_input` for this tick: the nonlinear one from the system
+    /// just built, or the linear LQR's from its constant model.
+    fn compute_feedforward(&mut self, target: &TargetState, known_acceleration: &Vector3<f64>) {
+        let (mass, j) = (self.model.mass, &self.model.body.inertia);
+        let wrench = match &self.linear_reference {
+            Some(reference) if self.settings.design == Design::Lqr => {
+                // The linear model along the reference, the body on the
+                // target frame ([BH] = [TH], w = ω_T):
+                // d_ev = A21₀ρ_T + A22₀ρ̇_T − ρ̈_T + a_known(ρ_T, ρ̇_T),
+                // d_δω = −J⁻¹(ω_T × Jω_T) − ω̇_T.
+                let d_ev = reference.orbit.a21 * target.position + reference.orbit.a22 * target.velocity
+                    - target.acceleration
+                    + known_acceleration;
+                let w = target.rates.omega;
+                let d_dw = -(self.model.body.inertia_inverse * w.cross(&(j * w))) - target.rates.omega_dot;
+                wrench_for(&(target.hill_from_target.transpose() * d_ev), &d_dw, mass, j)
+            }
+            _ => drift_wrench(&self.system, mass, j),
+        };
+        self.feedforward.inputs_for(&wrench, &mut self.feedforward_input);
+    }
+
+    /// One gain update on the model already built: `k_new` or the reason.
+    fn update(&mut self) -> Result<(), GainFailure> {
+        let design = if self.settings.design == Design::Sdre { &self.system } else { &self.linear };
         self.scaling.scale_system(design, &mut self.scaled);
         let n = self.scaled.a.nrows();
-        let margin = self.controllability_margin();
+        let margin = self.margin.margin(&self.scaled.b);
         // A NaN margin fails too.
         if margin.is_nan() || margin < self.settings.controllability_tolerance {
-            return Err(format!(
-                "not controllable: actuation margin {margin:.3e} below {:.1e} (an input without authority, or a thruster layout that does not span force and torque)",
-                self.settings.controllability_tolerance
-            ));
+            return Err(GainFailure::NotControllable { margin, tolerance: self.settings.controllability_tolerance });
         }
         // G̃ = B̃ R̃⁻¹ B̃ᵀ (R̃ diagonal).
         let b = &self.scaled.b;
+        let inputs = b.ncols();
         for j in 0..n {
             for i in 0..=j {
-                let g: f64 = (0..INPUTS).map(|k| b[(i, k)] * self.r_inverse_scaled[k] * b[(j, k)]).sum();
+                let mut g = 0.0;
+                for k in 0..inputs {
+                    g += b[(i, k)] * self.r_inverse_scaled[k] * b[(j, k)];
+                }
                 self.g_scaled[(i, j)] = g;
                 self.g_scaled[(j, i)] = g;
             }
         }
-        let solution = match &self.p_scaled {
-            Some(p) => self.warm.solve(&self.scaled.a, &self.g_scaled, &self.q_scaled, p, &self.newton),
-            None => riccati::care::solve_care_g(&self.scaled.a, &self.g_scaled, &self.q_scaled),
+        let solved = if self.has_p {
+            // P̃ is the warm start and receives the result (unchanged on error).
+            self.warm.solve_in_place(&self.scaled.a, &self.g_scaled, &self.q_scaled, &mut self.p_scaled, &self.newton)
+        } else {
+            riccati::care::solve_care_g(&self.scaled.a, &self.g_scaled, &self.q_scaled).map(|solution| {
+                self.p_scaled.copy_from(&solution.x);
+                solution.diagnostics
+            })
         };
-        let solution = solution.map_err(|e| {
-            // The warm state may hold a reference that no longer helps.
+        if let Err(e) = solved {
+            // The warm state may hold a reference that no longer helps; the
+            // next update warm-starts from the last good P̃ (left unchanged).
             self.warm.reset();
             let pbh = riccati::structure::stabilisability(
                 &self.scaled.a,
@@ -365,48 +508,52 @@ impl SdreController {
             )
             .map(|r| format!("; PBH stabilisability margin {:.3e} at eigenvalue {:?}", r.margin, r.worst_eigenvalue))
             .unwrap_or_default();
-            format!("CARE failed: {e}{pbh}")
-        })?;
+            return Err(GainFailure::Riccati { source: e, pbh });
+        }
         // K̃ = R̃⁻¹ B̃ᵀ P̃, then K = U K̃ S⁻¹.
-        self.k_scaled.gemm_tr(1.0, b, &solution.x, 0.0);
+        self.k_scaled.gemm_tr(1.0, b, &self.p_scaled, 0.0);
         for (mut row, r_inv) in self.k_scaled.row_iter_mut().zip(self.r_inverse_scaled.iter()) {
             row *= *r_inv;
         }
-        let mut k = DMatrix::zeros(INPUTS, n);
-        self.scaling.unscale_gain(&self.k_scaled, &mut k);
-        if k.iter().any(|v| !v.is_finite()) {
-            return Err("the gain is not finite".into());
+        self.scaling.unscale_gain(&self.k_scaled, &mut self.k_new);
+        if !self.k_new.iter().all(|v| v.is_finite()) {
+            // This P̃ is no start for the next update.
+            self.has_p = false;
+            return Err(GainFailure::NonFiniteGain);
         }
-        self.p_scaled = Some(solution.x);
-        Ok(k)
-    }
-
-    /// σ_min/σ_max of the scaled actuated block (rows e_v and δω of B̃).
-    fn controllability_margin(&self) -> f64 {
-        let b = &self.scaled.b;
-        let f = Matrix6::from_fn(|i, j| b[(if i < 3 { EV + i } else { DW + i - 3 }, j)]);
-        let s = f.singular_values();
-        let (min, max) = (s.min(), s.max());
-        if max > 0.0 {
-            min / max
-        } else {
-            0.0
-        }
+        self.has_p = true;
+        Ok(())
     }
 
     /// The gain in use, if any (inputs × states, physical units).
     pub fn gain(&self) -> Option<&DMatrix<f64>> {
-        self.gain.as_ref()
+        self.has_gain.then_some(&self.gain)
     }
 
-    /// Updates that were not used, with time and reason.
-    pub fn events(&self) -> &[SdreEvent] {
-        &self.events
+    /// The command of the last tick, u (N inputs).
+    pub fn input(&self) -> &DVector<f64> {
+        &self.input
     }
 
-    /// Wall time of every gain update, µs.
-    pub fn update_times_us(&self) -> &[f64] {
-        &self.update_us
+    /// Its feed-forward part u_ff.
+    pub fn feedforward_input(&self) -> &DVector<f64> {
+        &self.feedforward_input
+    }
+
+    /// The system the last gain was designed on: the SDC model at the state
+    /// for the SDRE, the linearised model for the LQR designs (B with the
+    /// columns of inputs without authority zeroed).
+    pub fn design_system(&self) -> &SdcSystem {
+        if self.settings.design == Design::Sdre {
+            &self.system
+        } else {
+            &self.linear
+        }
+    }
+
+    /// Wall time of the gain updates.
+    pub fn update_times(&self) -> &UpdateTimes {
+        &self.times
     }
 
     /// Wall time spent building the SDC model at the ticks (the gain
@@ -416,7 +563,7 @@ impl SdreController {
     }
 
     /// Gain updates that failed (the Riccati or controllability failures).
-    pub fn failures(&self) -> usize {
+    pub fn failures(&self) -> u64 {
         self.failures
     }
 
@@ -426,6 +573,18 @@ impl SdreController {
 
     pub fn settings(&self) -> &SdreSettings {
         &self.settings
+    }
+
+    /// The state indices of the translation loop (e_p, e_v and their
+    /// integrals) and of the attitude loop (σ, δω and theirs).
+    pub fn loop_rows(&self) -> (Vec<usize>, Vec<usize>) {
+        let mut translation: Vec<usize> = (0..6).collect();
+        let mut attitude: Vec<usize> = (6..12).collect();
+        for (row, source) in self.model.integral_rows().iter() {
+            let list = if translation.contains(&source) { &mut translation } else { &mut attitude };
+            list.extend(row..row + 3);
+        }
+        (translation, attitude)
     }
 }
 

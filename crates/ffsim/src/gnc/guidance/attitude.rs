@@ -7,10 +7,9 @@
 //! `ω_{T/N} = ω_{T/H} + ω_{H/N}` and its inertial derivative is
 //! `ω̇_{T/H} + ω̇_{H/N} + ω_{H/N} × ω_{T/H}` (Hill components, then rotated to T).
 
-use super::relative_orbit::RelativeState;
 use crate::astro::hill::HillFrame;
 use crate::astro::rotation::Dcm;
-use crate::gnc::control::sdc::TargetRates;
+use crate::gnc::model::target::{AttitudeState, RelativeState, TargetRates};
 use nalgebra::{Matrix3, Vector3};
 
 /// Which attitude the deputy should hold.
@@ -92,15 +91,9 @@ fn rotation_matrix(phi: &Vector3<f64>) -> Matrix3<f64> {
     Matrix3::identity() * c - crate::astro::rotation::skew(&e) * s + e * e.transpose() * (1.0 - c)
 }
 
-/// `[HT]` and the rates of T.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct AttitudeState {
-    pub hill_from_target: Matrix3<f64>,
-    pub rates: TargetRates,
-}
-
 /// Why an attitude target cannot be evaluated.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum AttitudeTargetError {
     #[error("pointing at the chief needs a target position away from it (|ρ_T| = {0:e} m)")]
     AtTheChief(f64),
@@ -257,7 +250,8 @@ mod tests {
     use crate::astro::constants::GM_EARTH;
     use crate::astro::elements::ClassicalElements;
     use crate::astro::propagation::propagate_two_body;
-    use crate::gnc::guidance::{ChiefState, RelativeOrbit};
+    use crate::gnc::guidance::RelativeOrbit;
+    use crate::gnc::model::ChiefState;
     use nalgebra::SMatrix;
 
     fn chief(e: f64) -> ChiefState {

@@ -12,24 +12,39 @@
 //! the virtual deputy's relative state in the reference chief's (J2) Hill
 //! frame, with its natural relative acceleration.
 //!
+//! The shooting's result is reported ([`ShootingReport`]): the drift per
+//! orbit it reached and whether that is within [`DRIFT_TOLERANCE_M`]; the
+//! flight software records a shooting that does not converge as an event.
+//! Its propagations take [`SHOOTING_STEP_S`] steps, at most
+//! [`MAX_SHOOTING_STEPS_PER_ORBIT`] per orbit (so a very long period costs
+//! no more than a LEO one).
+//!
 //! Assumptions: the field is two-body + J2 ([`ChiefGravity::J2`]); the
 //! along-track drift is cancelled, the cross-track one is not: an inclination
 //! difference (`ix_m ≠ 0`) leaves a differential nodal precession that slowly
 //! grows the cross-track motion (use `iy_m`, a node difference, for a
 //! drift-free cross-track oscillation); the reference chief follows J2 only,
 //! so the geometry is the J2 natural motion, not the J3–J6 one.
+//!
+//! Configuration ([`J2FreeTarget`], plain values) and run state
+//! ([`J2FreePropagator`], the propagated pair) are separate: the state lives
+//! in the flight software that runs it.
 
-use super::chief::{ChiefGravity, ChiefState};
-use super::relative_orbit::{RelativeOrbit, RelativeOrbitError, RelativeState};
+use super::relative_orbit::{RelativeOrbit, RelativeOrbitError};
+use crate::gnc::model::chief::{ChiefGravity, ChiefState};
+use crate::gnc::model::target::RelativeState;
 use nalgebra::Vector3;
-use std::sync::Mutex;
 
 /// Largest propagation step, s.
 pub const STEP_S: f64 = 1.0;
 /// Step of the shooting propagations, s.
-const SHOOTING_STEP_S: f64 = 5.0;
-/// Along-track drift per orbit accepted by the shooting, m.
-const DRIFT_TOLERANCE_M: f64 = 1e-6;
+pub const SHOOTING_STEP_S: f64 = 5.0;
+/// At most this many shooting steps per orbit.
+pub const MAX_SHOOTING_STEPS_PER_ORBIT: usize = 4000;
+/// Along-track drift per orbit the shooting aims for, m.
+pub const DRIFT_TOLERANCE_M: f64 = 1e-6;
+/// Secant iterations of the shooting.
+const MAX_SHOOTING_ITERATIONS: usize = 20;
 
 /// Propagated states: (time, reference chief r v, virtual deputy r v).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -39,35 +54,41 @@ struct Pair {
     deputy: [Vector3<f64>; 2],
 }
 
-/// A J2-free target built on a relative orbit.
-#[derive(Debug)]
+/// A J2-free target built on a relative orbit: its configuration.
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct J2FreeTarget {
     pub orbit: RelativeOrbit,
-    /// The field (J2 coefficient and radius).
-    j2: f64,
-    radius: f64,
-    state: Mutex<Option<Pair>>,
+    /// The field: unnormalised J2 and its reference radius, m.
+    pub j2: f64,
+    pub radius_m: f64,
 }
 
-impl Clone for J2FreeTarget {
-    fn clone(&self) -> Self {
-        let state = *self.state.lock().unwrap_or_else(|e| e.into_inner());
-        Self { orbit: self.orbit, j2: self.j2, radius: self.radius, state: Mutex::new(state) }
-    }
+/// What the shooting reached.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ShootingReport {
+    /// Secant iterations made.
+    pub iterations: usize,
+    /// The mean along-track drift per orbit left, m.
+    pub drift_m_per_orbit: f64,
+    /// Whether |drift| ≤ [`DRIFT_TOLERANCE_M`].
+    pub converged: bool,
+    /// The along-track velocity correction applied, m/s.
+    pub correction_m_s: f64,
 }
 
-/// Equal when the settings are (the propagated state is a cache).
-impl PartialEq for J2FreeTarget {
-    fn eq(&self, other: &Self) -> bool {
-        self.orbit == other.orbit && self.j2 == other.j2 && self.radius == other.radius
-    }
+/// A J2-free target being flown: its configuration and propagated pair.
+#[derive(Debug, Clone, PartialEq)]
+pub struct J2FreePropagator {
+    config: J2FreeTarget,
+    pair: Option<Pair>,
+    report: Option<ShootingReport>,
 }
 
 impl J2FreeTarget {
     /// A target on `orbit` in the field two-body + J2 (`j2`, reference
-    /// `radius` m).
-    pub fn new(orbit: RelativeOrbit, j2: f64, radius: f64) -> Self {
-        Self { orbit, j2, radius, state: Mutex::new(None) }
+    /// `radius_m`).
+    pub fn new(orbit: RelativeOrbit, j2: f64, radius_m: f64) -> Self {
+        Self { orbit, j2, radius_m }
     }
 
     fn field(&self, mu: f64) -> ChiefState {
@@ -75,48 +96,78 @@ impl J2FreeTarget {
             mu,
             position: Vector3::zeros(),
             velocity: Vector3::zeros(),
-            gravity: ChiefGravity::J2 { j2: self.j2, radius: self.radius },
+            gravity: ChiefGravity::J2 { j2: self.j2, radius: self.radius_m },
         }
+    }
+}
+
+impl J2FreePropagator {
+    /// Not started: the first evaluation starts it.
+    pub fn new(config: J2FreeTarget) -> Self {
+        Self { config, pair: None, report: None }
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &J2FreeTarget {
+        &self.config
+    }
+
+    /// The shooting's result, once started.
+    pub fn shooting(&self) -> Option<&ShootingReport> {
+        self.report.as_ref()
     }
 
     /// The target at time `t` (s); the first call starts the propagation
     /// from `chief`'s state.
-    pub fn evaluate(&self, t: f64, chief: &ChiefState) -> Result<RelativeState, RelativeOrbitError> {
-        let field = self.field(chief.mu);
-        let mut guard = self.state.lock().unwrap_or_else(|e| e.into_inner());
-        let pair = match *guard {
+    pub fn evaluate(&mut self, t: f64, chief: &ChiefState) -> Result<RelativeState, RelativeOrbitError> {
+        let field = self.config.field(chief.mu);
+        let pair = match self.pair {
             Some(p) => p,
-            None => self.start(t, chief, &field)?,
+            None => {
+                let (pair, report) = self.start(t, chief, &field)?;
+                self.report = Some(report);
+                pair
+            }
         };
         let pair = propagate(&field, pair, t, STEP_S);
-        *guard = Some(pair);
+        self.pair = Some(pair);
         relative_state(&field, &pair)
     }
 
     /// The initial pair at `t`, its along-track velocity corrected.
-    fn start(&self, t: f64, chief: &ChiefState, field: &ChiefState) -> Result<Pair, RelativeOrbitError> {
+    fn start(
+        &self,
+        t: f64,
+        chief: &ChiefState,
+        field: &ChiefState,
+    ) -> Result<(Pair, ShootingReport), RelativeOrbitError> {
         let reference = ChiefState { gravity: field.gravity, ..*chief };
-        let initial = self.orbit.evaluate(&reference)?;
+        let initial = self.config.orbit.evaluate(&reference)?;
         let frame = reference.hill_frame().ok_or(RelativeOrbitError::NotElliptic(f64::NAN, f64::NAN))?;
         let a = 1.0 / (2.0 / chief.position.norm() - chief.velocity.norm_squared() / chief.mu);
+        if !(a > 0.0 && a.is_finite()) {
+            return Err(RelativeOrbitError::NotElliptic(f64::NAN, a));
+        }
         let period = 2.0 * std::f64::consts::PI * (a.powi(3) / chief.mu).sqrt();
         let pair_with = |dv_y: f64| {
             let (dr, dv) =
                 frame.relative_from_hill(&initial.position, &(initial.velocity + Vector3::new(0.0, dv_y, 0.0)));
             Pair { t, chief: [chief.position, chief.velocity], deputy: [chief.position + dr, chief.velocity + dv] }
         };
-        // Mean along-track position over the second orbit minus the first.
+        let steps = ((period / SHOOTING_STEP_S).ceil() as usize).clamp(1, MAX_SHOOTING_STEPS_PER_ORBIT);
+        // Mean along-track position over the second orbit minus the first
+        // (trapezoids).
         let drift = |dv_y: f64| -> Result<f64, RelativeOrbitError> {
-            let steps = (period / SHOOTING_STEP_S).ceil() as usize;
             let h = period / steps as f64;
             let mut pair = pair_with(dv_y);
             let mut means = [0.0; 2];
+            let mut y0 = along_track(&pair)?;
             for mean in &mut means {
                 for _ in 0..steps {
-                    let y0 = relative_state(field, &pair)?.position.y;
                     pair = propagate(field, pair, pair.t + h, h);
-                    let y1 = relative_state(field, &pair)?.position.y;
+                    let y1 = along_track(&pair)?;
                     *mean += 0.5 * (y0 + y1) / steps as f64;
+                    y0 = y1;
                 }
             }
             Ok(means[1] - means[0])
@@ -124,16 +175,24 @@ impl J2FreeTarget {
         // Secant on the along-track velocity correction.
         let (mut x0, mut x1) = (0.0, 1e-4);
         let (mut f0, mut f1) = (drift(x0)?, drift(x1)?);
-        for _ in 0..20 {
-            if f1.abs() <= DRIFT_TOLERANCE_M || f1 == f0 {
-                break;
-            }
+        let mut iterations = 0;
+        while iterations < MAX_SHOOTING_ITERATIONS && f1.abs() > DRIFT_TOLERANCE_M && f1 != f0 {
             let x2 = x1 - f1 * (x1 - x0) / (f1 - f0);
             (x0, f0) = (x1, f1);
             x1 = x2;
             f1 = drift(x1)?;
+            iterations += 1;
         }
-        Ok(pair_with(x1))
+        if !f1.is_finite() {
+            return Err(RelativeOrbitError::NotElliptic(f64::NAN, a));
+        }
+        let report = ShootingReport {
+            iterations,
+            drift_m_per_orbit: f1,
+            converged: f1.abs() <= DRIFT_TOLERANCE_M,
+            correction_m_s: x1,
+        };
+        Ok((pair_with(x1), report))
     }
 }
 
@@ -160,6 +219,21 @@ fn propagate(field: &ChiefState, pair: Pair, t: f64, max_step: f64) -> Pair {
         y = std::array::from_fn(|i| y[i] + (k1[i] + k2[i] * 2.0 + k3[i] * 2.0 + k4[i]) * (h / 6.0));
     }
     Pair { t, chief: [y[0], y[1]], deputy: [y[2], y[3]] }
+}
+
+/// The virtual deputy's along-track position in the reference chief's Hill
+/// frame, ŷ·(r_d − r_c) with ŷ = ẑ × x̂ (the frame's orientation needs no
+/// rates: cheaper than [`relative_state`], for the shooting).
+fn along_track(pair: &Pair) -> Result<f64, RelativeOrbitError> {
+    let [r, v] = pair.chief;
+    let (x_hat, h) = (r.normalize(), r.cross(&v));
+    let y_hat = h.normalize().cross(&x_hat);
+    let y = y_hat.dot(&(pair.deputy[0] - r));
+    if y.is_finite() {
+        Ok(y)
+    } else {
+        Err(RelativeOrbitError::NotElliptic(f64::NAN, f64::NAN))
+    }
 }
 
 /// The virtual deputy relative to the reference chief, in its J2 Hill frame.
@@ -208,9 +282,10 @@ mod tests {
     #[test]
     fn the_j2_free_target_does_not_drift() {
         let c = chief();
-        let target = J2FreeTarget::new(orbit(), EGM96_ZONALS[0], R_EARTH);
+        let config = J2FreeTarget::new(orbit(), EGM96_ZONALS[0], R_EARTH);
+        let mut target = J2FreePropagator::new(config);
         let period = 2.0 * std::f64::consts::PI * (7.078e6f64.powi(3) / GM_EARTH).sqrt();
-        let mean_y = |from: f64| {
+        let mut mean_y = |from: f64| {
             let n = 200;
             (0..n).map(|k| target.evaluate(from + period * k as f64 / n as f64, &c).unwrap().position.y).sum::<f64>()
                 / n as f64
@@ -221,7 +296,7 @@ mod tests {
         assert!((first + 100.0).abs() < 5.0, "{first}");
         // The uncorrected start (the Keplerian offsets, δa = 0 osculating)
         // drifts several times more.
-        let field = target.field(GM_EARTH);
+        let field = config.field(GM_EARTH);
         let initial = orbit().evaluate(&c).unwrap();
         let frame = c.hill_frame().unwrap();
         let (dr, dv) = frame.relative_from_hill(&initial.position, &initial.velocity);
@@ -246,15 +321,40 @@ mod tests {
     #[test]
     fn the_target_derivatives_are_consistent() {
         let c = chief();
-        let target = J2FreeTarget::new(orbit(), EGM96_ZONALS[0], R_EARTH);
+        let mut target = J2FreePropagator::new(J2FreeTarget::new(orbit(), EGM96_ZONALS[0], R_EARTH));
         let t0 = 1000.0;
         let s = target.evaluate(t0, &c).unwrap();
         let h = 2.0;
-        let at = |t: f64| target.evaluate(t, &c).unwrap();
+        let mut at = |t: f64| target.evaluate(t, &c).unwrap();
         let (p1, m1, p2, m2) = (at(t0 + h), at(t0 - h), at(t0 + 2.0 * h), at(t0 - 2.0 * h));
         let d = |f: fn(&RelativeState) -> Vector3<f64>| ((f(&p1) - f(&m1)) * 8.0 - (f(&p2) - f(&m2))) / (12.0 * h);
         let floor = 4.0 * f64::EPSILON * c.position.norm() / h;
         assert!((d(|s| s.position) - s.velocity).norm() < 1e-8 * s.velocity.norm() + floor);
         assert!((d(|s| s.velocity) - s.acceleration).norm() < 1e-6 * s.acceleration.norm() + 1e-11);
+    }
+
+    /// The shooting reaches the drift tolerance it documents on the sample
+    /// mission's orbit, and says so.
+    #[test]
+    fn the_shooting_reaches_its_tolerance() {
+        let mut target = J2FreePropagator::new(J2FreeTarget::new(orbit(), EGM96_ZONALS[0], R_EARTH));
+        target.evaluate(0.0, &chief()).unwrap();
+        let report = *target.shooting().unwrap();
+        assert!(report.converged && report.drift_m_per_orbit.abs() <= DRIFT_TOLERANCE_M, "{report:?}");
+        assert!(report.iterations >= 1 && report.correction_m_s.abs() < 0.1, "{report:?}");
+    }
+
+    /// A chief a million kilometres out: the shooting's step count is capped
+    /// at [`MAX_SHOOTING_STEPS_PER_ORBIT`] (it used to take minutes: 2 million
+    /// steps per orbit) and the target is still evaluated.
+    #[test]
+    fn a_far_chief_is_shot_quickly() {
+        let el = ClassicalElements { p: 1.0e9, e: 0.0, i: 0.5, raan: 0.0, argp: 0.0, nu: 0.0 };
+        let (position, velocity) = el.to_cartesian(GM_EARTH).unwrap();
+        let c = ChiefState { mu: GM_EARTH, position, velocity, gravity: chief().gravity };
+        let mut target = J2FreePropagator::new(J2FreeTarget::new(orbit(), EGM96_ZONALS[0], R_EARTH));
+        let s = target.evaluate(0.0, &c).unwrap();
+        assert!(s.position.iter().all(|v| v.is_finite()));
+        assert!(target.shooting().is_some());
     }
 }

@@ -31,9 +31,10 @@
 //! vanishes on it) for a Keplerian chief. Needs an inclined chief orbit
 //! (the node defines δi_y); i below 1e-6 rad is refused.
 
-use super::chief::ChiefState;
 use crate::astro::elements::ClassicalElements;
 use crate::astro::kepler::{eccentric_from_mean, eccentric_from_true, mean_from_eccentric, true_from_eccentric};
+use crate::gnc::model::chief::ChiefState;
+use crate::gnc::model::target::RelativeState;
 use nalgebra::Vector3;
 
 /// Smallest chief inclination the offsets are defined for, rad.
@@ -54,6 +55,7 @@ pub struct RelativeOrbit {
 
 /// Why a relative orbit cannot be evaluated.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum RelativeOrbitError {
     #[error("the chief orbit is not a usable ellipse (e = {0}, a = {1} m)")]
     NotElliptic(f64, f64),
@@ -114,14 +116,6 @@ impl QuasiNonsingular {
     }
 }
 
-/// ρ_T, ρ̇_T, ρ̈_T (Hill axes) of a relative-orbit target.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RelativeState {
-    pub position: Vector3<f64>,
-    pub velocity: Vector3<f64>,
-    pub acceleration: Vector3<f64>,
-}
-
 impl RelativeOrbit {
     /// The target's relative state about the chief at this instant.
     pub fn evaluate(&self, chief: &ChiefState) -> Result<RelativeState, RelativeOrbitError> {
@@ -153,7 +147,7 @@ mod tests {
     use super::*;
     use crate::astro::constants::GM_EARTH;
     use crate::astro::propagation::propagate_two_body;
-    use crate::gnc::control::sdc::orbit;
+    use crate::gnc::model::sdc::orbit;
 
     fn chief_state(a: f64, e: f64, nu: f64) -> ChiefState {
         let el = ClassicalElements { p: a * (1.0 - e * e), e, i: 0.9, raan: 0.4, argp: 1.1, nu };

@@ -1,6 +1,8 @@
 use super::*;
 use crate::astro::constants::GM_EARTH;
-use crate::gnc::control::sdc::{BodyModel, IntegralStates, SdcOptions, TargetRates};
+use crate::gnc::model::sdc::{BodyModel, IntegralStates, SdcOptions};
+use crate::gnc::model::{ActuationModel, TargetRates};
+use nalgebra::{Matrix3, Vector3 as V3};
 
 const RADIUS_M: f64 = 6.9e6;
 
@@ -26,21 +28,14 @@ fn model(integrals: IntegralStates) -> SdcModel {
         mass: 340.0,
         body: BodyModel { inertia, inertia_inverse: inertia.try_inverse().unwrap() },
         options: SdcOptions { integrals, ..Default::default() },
+        actuation: ActuationModel::ideal_wrench(),
     }
 }
 
 fn settings() -> SdreSettings {
     SdreSettings {
         design: Design::Sdre,
-        weights: SdreWeights {
-            position_m: 0.1,
-            velocity_m_s: 1e-3,
-            attitude_rad: 1e-3,
-            rate_rad_s: 1e-3,
-            integral_time_s: 300.0,
-            force_n: 0.05,
-            torque_n_m: 5e-3,
-        },
+        weights: SdreWeights::for_wrench(0.1, 1e-3, 1e-3, 1e-3, 300.0, 0.05, 5e-3),
         update_every: 1,
         delay: false,
         scaling_time_s: 100.0,
@@ -60,7 +55,8 @@ fn initial_error(n: usize) -> DVector<f64> {
 
 /// RK4 over one control period with the command held (the plant is the
 /// model's own nonlinear equations: perfect knowledge, ideal actuation).
-fn step(m: &SdcModel, c: &ChiefMotion, t: &TargetState, x: &DVector<f64>, u: &[f64; INPUTS], dt: f64) -> DVector<f64> {
+fn step(m: &SdcModel, c: &ChiefMotion, t: &TargetState, x: &DVector<f64>, u: &DVector<f64>, dt: f64) -> DVector<f64> {
+    let u = u.as_slice();
     let substeps = 10;
     let h = dt / substeps as f64;
     let mut y = x.clone();
@@ -86,13 +82,13 @@ fn closed_loop_converges_from_a_large_error() {
     ] {
         let m = model(integrals);
         let n = m.order();
-        let mut controller = SdreController::new(m, settings()).unwrap();
+        let mut controller = SdreController::new(m.clone(), settings()).unwrap();
         let (c, target) = (chief(), hold_point(&chief()));
         let mut x = initial_error(n);
         // Two hours: the double integral of order 21 settles slowest.
         for k in 0..TICKS {
-            let cmd = controller.command(k as f64, &c, &target, &x);
-            x = step(&m, &c, &target, &x, &cmd.wrench, 1.0);
+            controller.command(k as f64, &c, &target, &x);
+            x = step(&m, &c, &target, &x, controller.input(), 1.0);
             assert!(x.iter().all(|v| v.is_finite()), "n = {n}, tick {k}");
         }
         let position = x.rows(0, 3).norm();
@@ -100,7 +96,7 @@ fn closed_loop_converges_from_a_large_error() {
         assert!(position < 1e-3, "n = {n}: position error {position:e} m");
         assert!(angle < 1e-5, "n = {n}: attitude error {angle:e} rad");
         assert_eq!(controller.failures(), 0);
-        assert_eq!(controller.update_times_us().len(), TICKS);
+        assert_eq!(controller.update_times().count(), TICKS as u64);
     }
 }
 
@@ -108,12 +104,12 @@ fn closed_loop_converges_from_a_large_error() {
 #[test]
 fn warm_gain_matches_a_cold_solve() {
     let m = model(IntegralStates::default());
-    let mut controller = SdreController::new(m, settings()).unwrap();
+    let mut controller = SdreController::new(m.clone(), settings()).unwrap();
     let (c, target) = (chief(), hold_point(&chief()));
     let mut x = initial_error(12);
     for k in 0..50 {
-        let cmd = controller.command(k as f64, &c, &target, &x);
-        x = step(&m, &c, &target, &x, &cmd.wrench, 1.0);
+        controller.command(k as f64, &c, &target, &x);
+        x = step(&m, &c, &target, &x, controller.input(), 1.0);
     }
     controller.command(50.0, &c, &target, &x);
     let warm = controller.gain().unwrap().clone();
@@ -129,21 +125,27 @@ fn warm_gain_matches_a_cold_solve() {
 fn zero_torque_authority_is_reported_not_diverged() {
     let m = model(IntegralStates::default());
     let mut s = settings();
-    s.weights.torque_n_m = 0.0;
+    s.weights.input_sizes.rows_mut(3, 3).fill(0.0);
     s.update_every = 10;
     let mut controller = SdreController::new(m, s).unwrap();
     let (c, target) = (chief(), hold_point(&chief()));
     let x = initial_error(12);
+    let mut failed_at = Vec::new();
     for k in 0..30 {
-        let cmd = controller.command(k as f64, &c, &target, &x);
-        assert!(cmd.wrench.iter().all(|v| v.is_finite()));
-        assert_eq!(&cmd.wrench[3..], &[0.0; 3]);
-        assert_eq!(cmd.wrench, cmd.feedforward);
+        let outcome = controller.command(k as f64, &c, &target, &x);
+        let u = controller.input();
+        assert!(u.iter().all(|v| v.is_finite()));
+        assert_eq!(&u.as_slice()[3..], &[0.0; 3]);
+        assert_eq!(u, controller.feedforward_input());
+        if let Some(failure) = outcome.failure {
+            assert!(matches!(failure, GainFailure::NotControllable { .. }), "{failure}");
+            assert!(failure.to_string().contains("not controllable"));
+            failed_at.push(k);
+        }
     }
     assert!(controller.gain().is_none());
-    let times: Vec<f64> = controller.events().iter().map(|e| e.time_s).collect();
-    assert_eq!(times, vec![0.0, 10.0, 20.0]);
-    assert!(controller.events()[0].reason.contains("not controllable"), "{}", controller.events()[0].reason);
+    assert_eq!(failed_at, vec![0, 10, 20]);
+    assert_eq!(controller.failures(), 3);
 }
 
 /// The gain is held between updates; with the delay it applies a tick late.
@@ -153,14 +155,14 @@ fn gain_is_held_between_updates_and_delayed_by_a_tick() {
     let (c, target) = (chief(), hold_point(&chief()));
     let mut s = settings();
     s.update_every = 5;
-    let mut controller = SdreController::new(m, s).unwrap();
+    let mut controller = SdreController::new(m.clone(), s.clone()).unwrap();
     let mut x = initial_error(12);
     let mut gains = Vec::new();
     for k in 0..12 {
-        let cmd = controller.command(k as f64, &c, &target, &x);
-        assert_eq!(cmd.updated, k % 5 == 0);
+        let outcome = controller.command(k as f64, &c, &target, &x);
+        assert_eq!(outcome.updated, k % 5 == 0);
         gains.push(controller.gain().unwrap().clone());
-        x = step(&m, &c, &target, &x, &cmd.wrench, 1.0);
+        x = step(&m, &c, &target, &x, controller.input(), 1.0);
     }
     assert!(gains[1..5].iter().all(|g| g == &gains[0]));
     assert!(gains[5] != gains[4] && gains[6..10].iter().all(|g| g == &gains[5]));
@@ -169,9 +171,9 @@ fn gain_is_held_between_updates_and_delayed_by_a_tick() {
     let mut delayed = SdreController::new(m, s).unwrap();
     let x = initial_error(12);
     let first = delayed.command(0.0, &c, &target, &x);
-    assert!(first.updated && delayed.gain().is_none() && first.wrench == first.feedforward);
+    assert!(first.updated && delayed.gain().is_none() && delayed.input() == delayed.feedforward_input());
     let second = delayed.command(1.0, &c, &target, &x);
-    assert!(!second.updated && delayed.gain().is_some() && second.wrench != second.feedforward);
+    assert!(!second.updated && delayed.gain().is_some() && delayed.input() != delayed.feedforward_input());
 }
 
 #[test]
@@ -179,33 +181,43 @@ fn bad_settings_are_rejected() {
     let m = model(IntegralStates::default());
     let mut s = settings();
     s.update_every = 0;
-    assert_eq!(SdreController::new(m, s).unwrap_err(), SdreSetupError::UpdateEvery);
+    assert_eq!(SdreController::new(m.clone(), s).unwrap_err(), SdreSetupError::UpdateEvery);
     let mut s = settings();
     s.weights.position_m = -1.0;
-    assert!(matches!(SdreController::new(m, s), Err(SdreSetupError::Weight("position_m", _))));
+    assert!(matches!(SdreController::new(m.clone(), s), Err(SdreSetupError::Weight("position_m", _))));
+    let mut s = settings();
+    s.weights.input_sizes = DVector::from_element(5, 1.0);
+    assert_eq!(SdreController::new(m.clone(), s).unwrap_err(), SdreSetupError::InputWidth { sizes: 5, inputs: 6 });
+    let mut s = settings();
+    s.weights.input_sizes[2] = f64::NAN;
+    assert!(matches!(SdreController::new(m, s), Err(SdreSetupError::InputSize { index: 2, .. })));
     let bad = model(IntegralStates { position_twice: true, ..Default::default() });
     assert_eq!(SdreController::new(bad, settings()).unwrap_err(), SdreSetupError::Integrals);
 }
 
-/// The LQR baseline: a constant gain for a circular chief and a constant
-/// target, equal to the SDRE gain at x = 0 with the target at the chief; with
-/// ideal actuation it brings the large initial error back too.
+/// The textbook LQR baseline: one constant gain, designed at the first tick
+/// on the model at the chief (Clohessy–Wiltshire here) with zero attitude
+/// error, equal to the SDRE gain at x = 0 with the target at the chief; a
+/// single gain update over the run; with ideal actuation it brings the large
+/// initial error back too.
 #[test]
-fn linear_lqr_baseline_has_the_linearised_gain() {
+fn the_linear_lqr_has_one_constant_gain() {
     let m = model(IntegralStates::default());
     let (c, target) = (chief(), hold_point(&chief()));
     let mut s = settings();
-    s.design = Design::LinearLqr;
-    let mut lqr = SdreController::new(m, s).unwrap();
+    s.design = Design::Lqr;
+    let mut lqr = SdreController::new(m.clone(), s).unwrap();
     let mut x = initial_error(12);
     let mut first = None;
     for k in 0..3000 {
-        let cmd = lqr.command(k as f64, &c, &target, &x);
+        let outcome = lqr.command(k as f64, &c, &target, &x);
+        assert_eq!(outcome.updated, k == 0);
         let g = lqr.gain().unwrap().clone();
         let reference = first.get_or_insert_with(|| g.clone());
-        assert!((&g - &*reference).norm() <= 1e-9 * reference.norm(), "tick {k}");
-        x = step(&m, &c, &target, &x, &cmd.wrench, 1.0);
+        assert_eq!(&g, &*reference, "tick {k}");
+        x = step(&m, &c, &target, &x, lqr.input(), 1.0);
     }
+    assert_eq!(lqr.update_times().count(), 1);
     // The SDRE gain at the origin of a target at the chief.
     let origin = TargetState { position: Vector3::zeros(), ..target };
     let mut sdre = SdreController::new(m, settings()).unwrap();
@@ -214,4 +226,71 @@ fn linear_lqr_baseline_has_the_linearised_gain() {
     let reference = first.unwrap();
     assert!((&reference - at_origin).norm() <= 1e-9 * at_origin.norm());
     assert!(x.iter().all(|v| v.is_finite()) && x.rows(0, 3).norm() < 1e-2);
+}
+
+/// The linear LQR's feed-forward is that of its linear model, not the SDRE's
+/// at the state: for a hold point (a non-natural target) with an attitude
+/// error, the SDRE's force feed-forward turns with the body ([BH]) while the
+/// LQR's assumes the body on the target frame and the CW gravity gradient.
+#[test]
+fn the_linear_lqr_feeds_forward_its_linear_model() {
+    let m = model(IntegralStates::default());
+    let (c, target) = (chief(), hold_point(&chief()));
+    let mut s = settings();
+    s.design = Design::Lqr;
+    let mut lqr = SdreController::new(m.clone(), s.clone()).unwrap();
+    let mut sdre = SdreController::new(m.clone(), settings()).unwrap();
+    let x = initial_error(12);
+    // Off the along-track axis, where the CW gravity gradient is not zero.
+    let target = TargetState { position: V3::new(10.0, -100.0, 5.0), ..target };
+    lqr.command(0.0, &c, &target, &x);
+    sdre.command(0.0, &c, &target, &x);
+    // CW at ρ_T: d_ev = A21 ρ_T, the body on T = H.
+    let cw = orbit::tschauner_hempel(&c);
+    let expected = -(cw.a21 * target.position) * m.mass;
+    let got = lqr.feedforward_input().fixed_rows::<3>(0).into_owned();
+    assert!((got - expected).norm() <= 1e-14 * expected.norm(), "{got} vs {expected}");
+    let nonlinear = sdre.feedforward_input().fixed_rows::<3>(0).into_owned();
+    assert!((nonlinear - expected).norm() > 0.1 * expected.norm(), "the SDRE's turns with the 30° error");
+    // At zero error the two agree (up to the O(ρ/r) difference of the forms).
+    let zero = DVector::zeros(12);
+    lqr.command(1.0, &c, &target, &zero);
+    sdre.command(1.0, &c, &target, &zero);
+    let (a, b): (V3<f64>, V3<f64>) = (
+        lqr.feedforward_input().fixed_rows::<3>(0).into_owned(),
+        sdre.feedforward_input().fixed_rows::<3>(0).into_owned(),
+    );
+    assert!((a - b).norm() <= 1e-4 * b.norm(), "{a} vs {b}");
+}
+
+/// Twelve inputs (each axis of the ideal wrench doubled): the controller
+/// runs with an N = 12 gain, the margin and the feed-forward work, and the
+/// loop converges as with the six-input wrench.
+#[test]
+fn a_redundant_twelve_input_layout_converges() {
+    let ideal = ActuationModel::ideal_wrench();
+    let mut force = nalgebra::Matrix3xX::zeros(12);
+    let mut torque = nalgebra::Matrix3xX::zeros(12);
+    for j in 0..6 {
+        force.set_column(2 * j, &ideal.force().column(j));
+        force.set_column(2 * j + 1, &(-ideal.force().column(j)));
+        torque.set_column(2 * j, &ideal.torque().column(j));
+        torque.set_column(2 * j + 1, &(-ideal.torque().column(j)));
+    }
+    let mut m = model(IntegralStates::default());
+    m.actuation = ActuationModel::new(force, torque).unwrap();
+    let mut s = settings();
+    s.weights.input_sizes =
+        DVector::from_iterator(12, (0..12).map(|j| if j < 6 { 0.05 / 2f64.sqrt() } else { 5e-3 / 2f64.sqrt() }));
+    let mut controller = SdreController::new(m.clone(), s).unwrap();
+    let (c, target) = (chief(), hold_point(&chief()));
+    let mut x = initial_error(12);
+    for k in 0..3600 {
+        let outcome = controller.command(k as f64, &c, &target, &x);
+        assert!(outcome.failure.is_none(), "tick {k}: {:?}", outcome.failure);
+        assert_eq!(controller.input().len(), 12);
+        x = step(&m, &c, &target, &x, controller.input(), 1.0);
+    }
+    assert_eq!(controller.gain().unwrap().shape(), (12, 12));
+    assert!(x.rows(0, 3).norm() < 1e-3 && 4.0 * x.rows(6, 3).norm().atan() < 1e-5, "{x}");
 }

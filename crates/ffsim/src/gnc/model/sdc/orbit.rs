@@ -150,19 +150,10 @@ mod tests {
 
     fn states() -> Vec<(Vector3<f64>, Vector3<f64>)> {
         let mut out = Vec::new();
-        let mut s = 0x2545_f491_4f6c_dd1du64;
-        let mut next = || {
-            s ^= s << 13;
-            s ^= s >> 7;
-            s ^= s << 17;
-            (s >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        };
+        let mut rng = crate::random::SeededRng::new(0x2545_f491_4f6c_dd1d);
         for scale in [1.0, 1e3, 1e5] {
             for _ in 0..20 {
-                out.push((
-                    Vector3::new(next(), next(), next()) * scale,
-                    Vector3::new(next(), next(), next()) * scale * 1e-3,
-                ));
+                out.push((rng.vector(scale), rng.vector(scale * 1e-3)));
             }
         }
         out

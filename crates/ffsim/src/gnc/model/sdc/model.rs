@@ -7,10 +7,12 @@
 //! to the target frame T, δω = ω_B − [BT]ω_T (body axes, rad/s); the integral
 //! states present in that order ([`IntegralStates`]).
 //!
-//! Input: the ideal wrench `u = [F; τ]`, force (N) and torque (N·m) in body
-//! axes. The force acts on the orbit through the attitude:
-//! `B_ev,F = [HT][TB](σ)/m` — the orbital authority turns with the body (the
-//! coupled OACS). Thrusters come later as `u = [D; G] f`.
+//! Input: N inputs u acting on the body through the actuation model
+//! ([`ActuationModel`]): force F = D u and torque τ = G u in body axes. The
+//! force acts on the orbit through the attitude:
+//! `B_ev = [HT][TB](σ) D / m` — the orbital authority turns with the body
+//! (the coupled OACS) — and `B_δω = J⁻¹ G`. The ideal wrench is D = [I 0],
+//! G = [0 I].
 //!
 //! Tracking (DESIGN §6.2): the orbital coefficients are taken at the full
 //! relative position ρ = ρ_T + e_p, so
@@ -18,12 +20,11 @@
 //! the bracket being the orbital part of d (zero for a natural target at
 //! x = 0 only if ρ_T follows the full nonlinear motion).
 
-use super::attitude::{self, BodyModel, TargetRates};
+use super::attitude::{self, BodyModel};
 use super::orbit::{self, ChiefMotion};
+use crate::gnc::model::actuation::ActuationModel;
+use crate::gnc::model::target::TargetState;
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
-
-/// Number of inputs: body force and torque.
-pub const INPUTS: usize = 6;
 
 /// Which integral states the model carries (each adds three states).
 ///
@@ -57,29 +58,53 @@ impl IntegralStates {
 
     /// (row of each integral state in x, row of the state it integrates), in
     /// the order of x: ∫e_p, ∫σ, ∫∫e_p, ∫∫σ.
-    pub fn rows(&self) -> Vec<(usize, usize)> {
-        let mut rows = Vec::with_capacity(4);
+    pub fn rows(&self) -> IntegralRows {
+        let mut rows = IntegralRows { rows: [(0, 0); 4], len: 0 };
+        let mut push = |row: usize, source: usize| {
+            rows.rows[rows.len] = (row, source);
+            rows.len += 1;
+        };
         let mut next = 12;
         let mut position_row = None;
         let mut attitude_row = None;
         if self.position {
-            rows.push((next, EP));
+            push(next, EP);
             position_row = Some(next);
             next += 3;
         }
         if self.attitude {
-            rows.push((next, SIGMA));
+            push(next, SIGMA);
             attitude_row = Some(next);
             next += 3;
         }
         if let (true, Some(source)) = (self.position_twice, position_row) {
-            rows.push((next, source));
+            push(next, source);
             next += 3;
         }
         if let (true, Some(source)) = (self.attitude_twice, attitude_row) {
-            rows.push((next, source));
+            push(next, source);
         }
         rows
+    }
+}
+
+/// The integral states' (row in x, row of the state each integrates), at most
+/// four, without allocation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct IntegralRows {
+    rows: [(usize, usize); 4],
+    len: usize,
+}
+
+impl IntegralRows {
+    /// The pairs in the order of x.
+    pub fn iter(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
+        self.rows[..self.len].iter().copied()
+    }
+
+    /// As a list (for tests and reports).
+    pub fn to_vec(&self) -> Vec<(usize, usize)> {
+        self.iter().collect()
     }
 }
 
@@ -101,42 +126,40 @@ impl Default for SdcOptions {
     }
 }
 
-/// The guidance target of one instant.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct TargetState {
-    /// ρ_T, ρ̇_T, ρ̈_T: Hill axes, m, m/s, m/s² (ρ̇_T, ρ̈_T taken in the
-    /// rotating frame).
-    pub position: Vector3<f64>,
-    pub velocity: Vector3<f64>,
-    pub acceleration: Vector3<f64>,
-    /// `[HT]`: Hill components of vectors given in T.
-    pub hill_from_target: Matrix3<f64>,
-    /// ω_T, ω̇_T: T's inertial rate and its derivative, T axes.
-    pub rates: TargetRates,
-}
-
-/// `A`, `B` and `d` of one instant, preallocated for the model's order.
+/// `A`, `B` and `d` of one instant, preallocated for the model's order n
+/// and input width N.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SdcSystem {
+    /// n × n.
     pub a: DMatrix<f64>,
+    /// n × N.
     pub b: DMatrix<f64>,
+    /// n.
     pub d: DVector<f64>,
+    /// `[HB] = [HT][TB](σ)` at the state the system was built at.
+    pub hill_from_body: Matrix3<f64>,
 }
 
 impl SdcSystem {
-    /// Zeros of order n.
-    pub fn zeros(n: usize) -> Self {
-        Self { a: DMatrix::zeros(n, n), b: DMatrix::zeros(n, INPUTS), d: DVector::zeros(n) }
+    /// Zeros of order n with N inputs.
+    pub fn zeros(n: usize, inputs: usize) -> Self {
+        Self {
+            a: DMatrix::zeros(n, n),
+            b: DMatrix::zeros(n, inputs),
+            d: DVector::zeros(n),
+            hill_from_body: Matrix3::identity(),
+        }
     }
 }
 
-/// The deputy's model: mass, body, SDC options.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// The deputy's model: mass, body, SDC options, how the inputs act.
+#[derive(Debug, Clone, PartialEq)]
 pub struct SdcModel {
     /// Mass, kg.
     pub mass: f64,
     pub body: BodyModel,
     pub options: SdcOptions,
+    pub actuation: ActuationModel,
 }
 
 /// Offsets of the blocks of x.
@@ -163,16 +186,27 @@ impl SdcModel {
         self.options.integrals.order()
     }
 
+    /// N, the number of inputs.
+    pub fn inputs(&self) -> usize {
+        self.actuation.inputs()
+    }
+
     /// The rows of the integral states: (their offset in x, the offset of
     /// the state each integrates); see [`IntegralStates::rows`].
-    pub fn integral_rows(&self) -> Vec<(usize, usize)> {
+    pub fn integral_rows(&self) -> IntegralRows {
         self.options.integrals.rows()
+    }
+
+    /// A system of this model's order and width, zeros.
+    pub fn zero_system(&self) -> SdcSystem {
+        SdcSystem::zeros(self.order(), self.inputs())
     }
 
     /// Fill `out` (of the model's order) with A(x), B(x), d(x, t).
     pub fn build(&self, chief: &ChiefMotion, target: &TargetState, x: &DVector<f64>, out: &mut SdcSystem) {
         let n = self.order();
         debug_assert!(x.len() == n && out.a.nrows() == n && out.b.nrows() == n && out.d.len() == n);
+        debug_assert!(out.b.ncols() == self.inputs());
         out.a.fill(0.0);
         out.b.fill(0.0);
         out.d.fill(0.0);
@@ -193,26 +227,30 @@ impl SdcModel {
             out.d[DW + i] = att.drift[i];
         }
         // Integral states.
-        for (row, source) in self.integral_rows() {
+        for (row, source) in self.integral_rows().iter() {
             set_block(&mut out.a, row, source, &Matrix3::identity());
         }
-        // Input: F through [HB] = [HT][TB] / m, τ through J⁻¹.
+        // Input: F = D u through [HB] = [HT][TB] / m, τ = G u through J⁻¹.
         let hill_from_body = target.hill_from_target * att.body_from_target.transpose();
-        set_block(&mut out.b, EV, 0, &(hill_from_body / self.mass));
-        set_block(&mut out.b, DW, 3, &self.body.inertia_inverse);
+        let force_to_ev = hill_from_body / self.mass;
+        let (d, g) = (self.actuation.force(), self.actuation.torque());
+        for j in 0..self.inputs() {
+            let ev = force_to_ev * d.column(j);
+            let dw = self.body.inertia_inverse * g.column(j);
+            for i in 0..3 {
+                out.b[(EV + i, j)] = ev[i];
+                out.b[(DW + i, j)] = dw[i];
+            }
+        }
+        out.hill_from_body = hill_from_body;
     }
 
-    /// ẋ for the input u, from the nonlinear equations directly (no
-    /// factorisation): the reference for the SDC form and the filter's model.
-    pub fn derivative(
-        &self,
-        chief: &ChiefMotion,
-        target: &TargetState,
-        x: &DVector<f64>,
-        u: &[f64; INPUTS],
-    ) -> DVector<f64> {
+    /// ẋ for the input u (N entries), from the nonlinear equations directly
+    /// (no factorisation): the reference for the SDC form and the filter's
+    /// model.
+    pub fn derivative(&self, chief: &ChiefMotion, target: &TargetState, x: &DVector<f64>, u: &[f64]) -> DVector<f64> {
         let (e_p, e_v, sigma, dw) = (block(x, EP), block(x, EV), block(x, SIGMA), block(x, DW));
-        let (force, torque) = (Vector3::new(u[0], u[1], u[2]), Vector3::new(u[3], u[4], u[5]));
+        let (force, torque) = self.actuation.wrench(u);
         let rho = target.position + e_p;
         let rho_dot = target.velocity + e_v;
         let (sigma_dot, dw_dot) = attitude::error_derivative(&self.body, &target.rates, &sigma, &dw, &torque);
@@ -227,7 +265,7 @@ impl SdcModel {
             out[SIGMA + i] = sigma_dot[i];
             out[DW + i] = dw_dot[i];
         }
-        for (row, source) in self.integral_rows() {
+        for (row, source) in self.integral_rows().iter() {
             for i in 0..3 {
                 out[row + i] = x[source + i];
             }
@@ -241,19 +279,9 @@ mod tests {
     use super::*;
     use crate::astro::constants::GM_EARTH;
     use crate::astro::rotation::Mrp;
-
-    struct Rng(u64);
-    impl Rng {
-        fn next(&mut self) -> f64 {
-            self.0 ^= self.0 << 13;
-            self.0 ^= self.0 >> 7;
-            self.0 ^= self.0 << 17;
-            (self.0 >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        }
-        fn vector(&mut self, scale: f64) -> Vector3<f64> {
-            Vector3::new(self.next(), self.next(), self.next()) * scale
-        }
-    }
+    use crate::gnc::model::target::TargetRates;
+    use crate::random::SeededRng as Rng;
+    use nalgebra::Matrix3xX;
 
     fn model(integrals: IntegralStates, alpha: f64, beta: f64) -> SdcModel {
         let inertia = Matrix3::new(60.0, 2.0, -1.0, 2.0, 80.0, 1.5, -1.0, 1.5, 50.0);
@@ -261,7 +289,30 @@ mod tests {
             mass: 340.0,
             body: BodyModel { inertia, inertia_inverse: inertia.try_inverse().unwrap() },
             options: SdcOptions { orbit_alpha: alpha, attitude_beta: beta, integrals },
+            actuation: ActuationModel::ideal_wrench(),
         }
+    }
+
+    /// Twelve thrusters in six opposed pairs on the faces of a 1 m cube, each
+    /// pushing along a face tangent (a layout with both force and torque per
+    /// input).
+    fn twelve_thrusters() -> ActuationModel {
+        let mut force = Matrix3xX::zeros(12);
+        let mut torque = Matrix3xX::zeros(12);
+        for k in 0..6 {
+            let axis = k / 2;
+            let sign = if k % 2 == 0 { 1.0 } else { -1.0 };
+            let mut r = Vector3::zeros();
+            r[axis] = 0.5 * sign;
+            let mut t = Vector3::zeros();
+            t[(axis + 1) % 3] = 1.0;
+            for (j, d) in [t, -t].iter().enumerate() {
+                let column = 2 * k + j;
+                force.set_column(column, &(d * 0.02));
+                torque.set_column(column, &r.cross(&(d * 0.02)));
+            }
+        }
+        ActuationModel::new(force, torque).unwrap()
     }
 
     /// LEO circular and Proba-3-like (a = 36 943 km, e = 0.811) chiefs at
@@ -308,13 +359,16 @@ mod tests {
     /// every integral set and random states, targets and inputs.
     #[test]
     fn sdc_form_equals_the_nonlinear_dynamics() {
-        let mut rng = Rng(0x1234_5678_9abc_def1);
+        let mut rng = Rng::new(0x1234_5678_9abc_def1);
         for chief in chiefs() {
             for integrals in every_integral_set() {
-                for (alpha, beta) in [(1.0, 1.0), (0.0, 0.0), (0.35, 0.7)] {
-                    let m = model(integrals, alpha, beta);
+                for (alpha, beta, wide) in [(1.0, 1.0, false), (0.0, 0.0, true), (0.35, 0.7, false)] {
+                    let mut m = model(integrals, alpha, beta);
+                    if wide {
+                        m.actuation = twelve_thrusters();
+                    }
                     let n = m.order();
-                    let mut system = SdcSystem::zeros(n);
+                    let mut system = m.zero_system();
                     for _ in 0..5 {
                         let tgt = target(&mut rng);
                         let mut x = DVector::zeros(n);
@@ -323,9 +377,9 @@ mod tests {
                             x.rows_mut(at, 3).copy_from(&v);
                         }
                         for i in 12..n {
-                            x[i] = rng.next() * 10.0;
+                            x[i] = rng.symmetric() * 10.0;
                         }
-                        let u = [rng.next() * 0.1, rng.next() * 0.1, rng.next() * 0.1, rng.next() * 1e-2, 0.0, 1e-3];
+                        let u: Vec<f64> = (0..m.inputs()).map(|_| rng.symmetric() * 0.1).collect();
                         m.build(&chief, &tgt, &x, &mut system);
                         let sdc = &system.a * &x + &system.d + &system.b * DVector::from_row_slice(&u);
                         let direct = m.derivative(&chief, &tgt, &x, &u);
@@ -360,7 +414,7 @@ mod tests {
                 hill_from_target: Matrix3::identity(),
                 rates: TargetRates { omega: Vector3::new(0.0, 0.0, chief.theta_dot), omega_dot: Vector3::zeros() },
             };
-            let mut s = SdcSystem::zeros(12);
+            let mut s = m.zero_system();
             m.build(&chief, &tgt, &DVector::zeros(12), &mut s);
             let th = orbit::tschauner_hempel(&chief);
             let a21 = s.a.view((EV, EP), (3, 3)).into_owned();
@@ -388,7 +442,7 @@ mod tests {
         // σ for +90° about z: tan(Φ/4) ẑ.
         let mut x = DVector::zeros(12);
         x[SIGMA + 2] = (std::f64::consts::FRAC_PI_2 / 4.0).tan();
-        let mut s = SdcSystem::zeros(12);
+        let mut s = m.zero_system();
         m.build(&chief, &tgt, &x, &mut s);
         let hill_of_body_x = s.b.view((EV, 0), (3, 1)).into_owned() * m.mass;
         assert!((hill_of_body_x - Vector3::new(0.0, 1.0, 0.0)).norm() <= 1e-15);
@@ -399,7 +453,7 @@ mod tests {
         let all = IntegralStates { position: true, attitude: true, position_twice: true, attitude_twice: false };
         assert_eq!(all.order(), 21);
         let m = model(all, 1.0, 1.0);
-        assert_eq!(m.integral_rows(), vec![(12, EP), (15, SIGMA), (18, 12)]);
+        assert_eq!(m.integral_rows().to_vec(), vec![(12, EP), (15, SIGMA), (18, 12)]);
         assert_eq!(IntegralStates::default().order(), 12);
         assert!(!IntegralStates { position_twice: true, ..Default::default() }.is_consistent());
         assert_eq!(every_integral_set().len(), 9);

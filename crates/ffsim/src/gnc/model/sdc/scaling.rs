@@ -13,7 +13,7 @@
 //! factor T changes no gain). The gain is the same as the unscaled
 //! problem's; only the conditioning of the Riccati equation improves.
 
-use super::model::{SdcModel, SdcSystem, INPUTS};
+use super::model::{SdcModel, SdcSystem};
 use nalgebra::{DMatrix, DVector};
 
 /// Units of time, state and input.
@@ -31,8 +31,12 @@ impl Scaling {
     /// Units from characteristic sizes: time `time_s`, position `length_m`,
     /// attitude `mrp` (an MRP magnitude; 0.01 ≈ 2.3°). Rates follow from the
     /// kinematics (ṗ = v, σ̇ = ¼δω: δω unit 4·mrp/T), integrals from their
-    /// integrand times T, the force unit is m·L/T² and the torque unit
-    /// J_max·4·mrp/T² (what moves each by one unit in one time unit).
+    /// integrand times T. The force unit is m·L/T² and the torque unit
+    /// J_max·4·mrp/T² (what moves each by one unit in one time unit); input
+    /// j's unit is the input that gives one force unit or one torque unit,
+    /// whichever comes first: `1 / max(|D_j|/F_unit, |G_j|/τ_unit)` (1 for an
+    /// input with neither). For the ideal wrench these are the force and
+    /// torque units themselves.
     pub fn for_model(model: &SdcModel, time_s: f64, length_m: f64, mrp: f64) -> Self {
         let t = time_s;
         let base = [length_m, length_m / t, mrp, 4.0 * mrp / t];
@@ -41,14 +45,22 @@ impl Scaling {
             state.rows_mut(3 * k, 3).fill(*unit);
         }
         // In the order of x, so a double integral finds its single one's unit.
-        for (row, source) in model.integral_rows() {
+        for (row, source) in model.integral_rows().iter() {
             let unit = state[source] * t;
             state.rows_mut(row, 3).fill(unit);
         }
         let inertia_max = model.body.inertia.diagonal().max();
-        let mut input = DVector::zeros(INPUTS);
-        input.rows_mut(0, 3).fill(model.mass * length_m / (t * t));
-        input.rows_mut(3, 3).fill(inertia_max * 4.0 * mrp / (t * t));
+        let force_unit = model.mass * length_m / (t * t);
+        let torque_unit = inertia_max * 4.0 * mrp / (t * t);
+        let (d, g) = (model.actuation.force(), model.actuation.torque());
+        let input = DVector::from_fn(model.inputs(), |j, _| {
+            let per_unit = (d.column(j).norm() / force_unit).max(g.column(j).norm() / torque_unit);
+            if per_unit > 0.0 && per_unit.is_finite() {
+                1.0 / per_unit
+            } else {
+                1.0
+            }
+        });
         Self { time: t, state, input }
     }
 
@@ -62,7 +74,7 @@ impl Scaling {
             }
             out.d[j] = t * system.d[j] / s[j];
         }
-        for j in 0..INPUTS {
+        for j in 0..u.len() {
             for i in 0..n {
                 out.b[(i, j)] = t * system.b[(i, j)] * u[j] / s[i];
             }
@@ -92,7 +104,8 @@ impl Scaling {
 mod tests {
     use super::*;
     use crate::astro::constants::GM_EARTH;
-    use crate::gnc::control::sdc::{BodyModel, ChiefMotion, IntegralStates, SdcOptions, TargetRates, TargetState};
+    use crate::gnc::model::sdc::{BodyModel, ChiefMotion, IntegralStates, SdcOptions};
+    use crate::gnc::model::{ActuationModel, TargetRates, TargetState};
     use nalgebra::{Matrix3, Vector3};
     use riccati::care::{lqr_gain, solve_care};
 
@@ -107,6 +120,7 @@ mod tests {
                 integrals: IntegralStates { position: true, ..Default::default() },
                 ..Default::default()
             },
+            actuation: ActuationModel::ideal_wrench(),
         };
         let n = model.order();
         let r_c: f64 = 6.9e6;
@@ -123,7 +137,7 @@ mod tests {
         for (i, v) in [1.0, -2.0, 0.5, 1e-3, 2e-3, -1e-3, 0.05, -0.02, 0.01, 1e-3, -2e-3, 5e-4].iter().enumerate() {
             x[i] = *v;
         }
-        let mut system = SdcSystem::zeros(n);
+        let mut system = model.zero_system();
         model.build(&chief, &target, &x, &mut system);
         // Weights in physical units: 1/m², 1/(m/s)², 1/rad², …; R in 1/N², 1/(N·m)².
         let q_diag = [1.0, 1.0, 1.0, 1e2, 1e2, 1e2, 1e3, 1e3, 1e3, 1e2, 1e2, 1e2, 1e-4, 1e-4, 1e-4];
@@ -133,12 +147,12 @@ mod tests {
         let k_plain = lqr_gain(&system.b, &r, &plain.x).unwrap();
 
         let scaling = Scaling::for_model(&model, 1000.0, 1.0, 0.01);
-        let mut scaled = SdcSystem::zeros(n);
+        let mut scaled = model.zero_system();
         scaling.scale_system(&system, &mut scaled);
         let (q_s, r_s) = scaling.scale_weights(&q, &r);
         let solution = solve_care(&scaled.a, &scaled.b, &q_s, &r_s).unwrap();
         let k_scaled = lqr_gain(&scaled.b, &r_s, &solution.x).unwrap();
-        let mut k = DMatrix::zeros(INPUTS, n);
+        let mut k = DMatrix::zeros(model.inputs(), n);
         scaling.unscale_gain(&k_scaled, &mut k);
         // Column by column (the columns have different units).
         for j in 0..n {

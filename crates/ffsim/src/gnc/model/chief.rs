@@ -11,7 +11,7 @@
 
 use crate::astro::hill::HillFrame;
 use crate::env::gravity::{point_mass_acceleration, zonal_acceleration};
-use crate::gnc::control::sdc::{orbit, ChiefMotion};
+use crate::gnc::model::sdc::{orbit, ChiefMotion};
 use nalgebra::Vector3;
 
 /// The gravity the flight software assumes.
@@ -80,29 +80,50 @@ impl ChiefState {
     /// The SDC model's view of the chief: θ̇ = ω_z, θ̈ = ω̇_z of the Hill frame
     /// (for a two-body chief, h/r² and −2ṙθ̇/r).
     pub fn motion(&self) -> Option<ChiefMotion> {
-        let frame = self.hill_frame()?;
-        Some(ChiefMotion {
-            mu: self.mu,
-            radius: self.position.norm(),
-            theta_dot: frame.angular_velocity_hill.z,
-            theta_ddot: frame.angular_acceleration_hill.z,
-        })
+        self.view().map(|v| v.motion)
     }
 
+    /// The Hill frame and the SDC model's chief together, computed once.
+    pub fn view(&self) -> Option<ChiefView> {
+        let hill = self.hill_frame()?;
+        let motion = ChiefMotion {
+            mu: self.mu,
+            radius: self.position.norm(),
+            theta_dot: hill.angular_velocity_hill.z,
+            theta_ddot: hill.angular_acceleration_hill.z,
+        };
+        Some(ChiefView { state: *self, hill, motion })
+    }
+
+    /// See [`ChiefView::unmodelled_acceleration`].
+    pub fn unmodelled_acceleration(&self, rho: &Vector3<f64>, rho_dot: &Vector3<f64>) -> Option<Vector3<f64>> {
+        Some(self.view()?.unmodelled_acceleration(rho, rho_dot))
+    }
+}
+
+/// The chief of one tick with what follows from it: its Hill frame (with
+/// the assumed field's rates) and the SDC model's [`ChiefMotion`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ChiefView {
+    pub state: ChiefState,
+    pub hill: HillFrame,
+    pub motion: ChiefMotion,
+}
+
+impl ChiefView {
     /// The relative acceleration of a free deputy at (ρ, ρ̇) (Hill axes) in
     /// the assumed field, minus what the Keplerian SDC form gives there: the
     /// known acceleration the SDC drift must carry (zero for a two-body
-    /// chief, up to rounding).
-    pub fn unmodelled_acceleration(&self, rho: &Vector3<f64>, rho_dot: &Vector3<f64>) -> Option<Vector3<f64>> {
-        if self.gravity == ChiefGravity::Keplerian {
-            return Some(Vector3::zeros());
+    /// chief).
+    pub fn unmodelled_acceleration(&self, rho: &Vector3<f64>, rho_dot: &Vector3<f64>) -> Vector3<f64> {
+        let chief = &self.state;
+        if chief.gravity == ChiefGravity::Keplerian {
+            return Vector3::zeros();
         }
-        let frame = self.hill_frame()?;
-        let motion = self.motion()?;
-        let (dr, _) = frame.relative_from_hill(rho, rho_dot);
-        let da = self.gravity(&(self.position + dr)) - self.gravity(&self.position);
-        let natural = frame.relative_acceleration_to_hill(&da, rho, rho_dot);
-        Some(natural - orbit::relative_acceleration(&motion, rho, rho_dot))
+        let (dr, _) = self.hill.relative_from_hill(rho, rho_dot);
+        let da = chief.gravity(&(chief.position + dr)) - chief.gravity(&chief.position);
+        let natural = self.hill.relative_acceleration_to_hill(&da, rho, rho_dot);
+        natural - orbit::relative_acceleration(&self.motion, rho, rho_dot)
     }
 }
 

@@ -8,7 +8,8 @@
 //! - [`attitude`]: MRP attitude and rate errors relative to a moving target
 //!   frame, two forms of the gyroscopic term;
 //! - [`model`]: the coupled 12-state model with optional integral states
-//!   (orders 12 to 24) and the body-fixed force and torque input;
+//!   (orders 12 to 24) and N inputs acting on the body through the
+//!   actuation model ([`super::actuation`]);
 //! - [`scaling`]: the diagonal non-dimensional scaling applied before the
 //!   CARE.
 
@@ -17,6 +18,6 @@ pub mod model;
 pub mod orbit;
 pub mod scaling;
 
-pub use attitude::{BodyModel, GyroscopicForm, TargetRates};
-pub use model::{IntegralStates, SdcModel, SdcOptions, SdcSystem, TargetState, INPUTS};
+pub use attitude::{BodyModel, GyroscopicForm};
+pub use model::{IntegralRows, IntegralStates, SdcModel, SdcOptions, SdcSystem};
 pub use orbit::{ChiefMotion, OrbitForm};

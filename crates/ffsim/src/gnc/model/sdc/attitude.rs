@@ -28,6 +28,7 @@
 //! ```
 
 use crate::astro::rotation::{skew, Mrp};
+use crate::gnc::model::target::TargetRates;
 use nalgebra::{Matrix3, Vector3};
 
 /// The matrix form of the quadratic gyroscopic term.
@@ -48,11 +49,18 @@ pub struct BodyModel {
     pub inertia_inverse: Matrix3<f64>,
 }
 
-/// The target frame's motion: ω_T and ω̇_T, inertial, T axes.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct TargetRates {
-    pub omega: Vector3<f64>,
-    pub omega_dot: Vector3<f64>,
+impl BodyModel {
+    /// The body of inertia `inertia` (`None` if it is singular or not
+    /// finite); the inverse is formed on the matrix scaled by its largest
+    /// entry, so no determinant under- or overflows.
+    pub fn new(inertia: Matrix3<f64>) -> Option<Self> {
+        let scale = inertia.amax();
+        if !(scale.is_finite() && scale > 0.0) {
+            return None;
+        }
+        let inverse = (inertia / scale).try_inverse()? / scale;
+        inverse.iter().all(|v| v.is_finite()).then_some(Self { inertia, inertia_inverse: inverse })
+    }
 }
 
 /// The attitude rows of one instant: `σ̇ = a_sigma_omega δω`,
@@ -123,16 +131,10 @@ mod tests {
     type Sample = (Vector3<f64>, Vector3<f64>, TargetRates, Vector3<f64>);
 
     fn samples() -> Vec<Sample> {
-        let mut s = 0x9e37_79b9_7f4a_7c15u64;
-        let mut next = || {
-            s ^= s << 13;
-            s ^= s >> 7;
-            s ^= s << 17;
-            (s >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        };
+        let mut rng = crate::random::SeededRng::new(0x9e37_79b9_7f4a_7c15);
         let mut out = Vec::new();
         for _ in 0..50 {
-            let mut v = || Vector3::new(next(), next(), next());
+            let mut v = || rng.vector(1.0);
             let sigma = v() * 0.5;
             let dw = v() * 0.05;
             let target = TargetRates { omega: v() * 1e-3, omega_dot: v() * 1e-6 };

@@ -1,0 +1,150 @@
+//! How fast a closed loop is, from one gain: the eigenvalues λᵢ of the
+//! continuous closed-loop matrix `A − BK` (physical units, rad/s), and the
+//! stability of that loop sampled every P with the command held (zero-order
+//! hold).
+//!
+//! A sampled loop sees each mode turn by |λ|P per tick; the continuous
+//! design is only meaningful while that is small against the Nyquist limit π
+//! (DESIGN §2, "a bandwidth check against the control period"). How small
+//! depends on the damping: for a double integrator under state feedback with
+//! the command held (each axis of the SDC model near its reference), the
+//! sampled loop is stable below |λ|P = 1/ζ for ζ ≤ 1 and below
+//! 1 + √(1 − 1/ζ²) for ζ ≥ 1 — never below 1 (ζ = 1, 0.32 of Nyquist),
+//! never above 2 (0.64 of Nyquist); measured on the closed loop of the
+//! sample mission to within 3 % (`docs/validation.md`). The exact answer for
+//! the linearisation at one state is the spectral radius of the sampled
+//! closed loop `Φ − ΓK`, Φ = e^{AP}, Γ = ∫₀ᴾ e^{As} ds B (both from one
+//! exponential of the augmented matrix `[[A, B], [0, 0]]·P`; Van Loan 1978,
+//! *IEEE TAC* 23): below 1 the sampled loop converges there.
+//!
+//! The fastest mode of the whole matrix decides; the translation and
+//! attitude blocks' own fastest modes (eigenvalues of the diagonal blocks of
+//! A − BK: rows and columns of e_p, e_v and their integrals, and of σ, δω and
+//! theirs) name the loop responsible. The blocks are coupled through the gain
+//! and, with an attitude error, through B's [HB]: the block values are
+//! estimates.
+
+use nalgebra::DMatrix;
+
+/// The fastest closed-loop modes, rad/s.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LoopRates {
+    /// max |λ| of A − BK.
+    pub fastest: f64,
+    /// max |λ| of its translation block.
+    pub translation: f64,
+    /// max |λ| of its attitude block.
+    pub attitude: f64,
+    /// The spectral radius of the sampled closed loop Φ − ΓK for the period
+    /// given (< 1: the sampled loop converges at this state).
+    pub sampled_radius: f64,
+}
+
+impl LoopRates {
+    /// The loop (`"translation"` or `"attitude"`) with the faster block.
+    pub fn fastest_loop(&self) -> &'static str {
+        if self.attitude >= self.translation {
+            "attitude"
+        } else {
+            "translation"
+        }
+    }
+}
+
+/// The rates of `A − BK` with `translation_rows` and `attitude_rows` the
+/// state indices of each loop, and the sampled loop's radius for the period
+/// `period_s`; NaN for a non-finite matrix.
+pub fn loop_rates(
+    a: &DMatrix<f64>,
+    b: &DMatrix<f64>,
+    k: &DMatrix<f64>,
+    period_s: f64,
+    translation_rows: &[usize],
+    attitude_rows: &[usize],
+) -> LoopRates {
+    let closed = a - b * k;
+    let fastest = spectral_radius(&closed);
+    let block = |rows: &[usize]| {
+        let m = DMatrix::from_fn(rows.len(), rows.len(), |i, j| closed[(rows[i], rows[j])]);
+        spectral_radius(&m)
+    };
+    LoopRates {
+        fastest,
+        translation: block(translation_rows),
+        attitude: block(attitude_rows),
+        sampled_radius: sampled_radius(a, b, k, period_s),
+    }
+}
+
+/// ρ(Φ − ΓK) for the period `period_s` (module documentation).
+pub fn sampled_radius(a: &DMatrix<f64>, b: &DMatrix<f64>, k: &DMatrix<f64>, period_s: f64) -> f64 {
+    let (n, m) = (a.nrows(), b.ncols());
+    if !(a.iter().chain(b.iter()).chain(k.iter()).all(|v| v.is_finite()) && period_s.is_finite()) {
+        return f64::NAN;
+    }
+    let mut augmented = DMatrix::zeros(n + m, n + m);
+    augmented.view_mut((0, 0), (n, n)).copy_from(&(a * period_s));
+    augmented.view_mut((0, n), (n, m)).copy_from(&(b * period_s));
+    let e = augmented.exp();
+    let phi = e.view((0, 0), (n, n)).into_owned();
+    let gamma = e.view((0, n), (n, m)).into_owned();
+    spectral_radius(&(phi - gamma * k))
+}
+
+/// max |λ| (NaN for a non-finite matrix).
+fn spectral_radius(m: &DMatrix<f64>) -> f64 {
+    if m.nrows() == 0 {
+        return 0.0;
+    }
+    if !m.iter().all(|v| v.is_finite()) {
+        return f64::NAN;
+    }
+    m.complex_eigenvalues().iter().map(|l| l.norm()).fold(0.0, f64::max)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Two decoupled double integrators under PD gains: λ² + k_d λ + k_p = 0,
+    /// |λ| = √k_p for complex poles; the blocks name the faster one.
+    #[test]
+    fn double_integrators_have_their_natural_frequency() {
+        let a = DMatrix::from_row_slice(4, 4, &[0., 1., 0., 0., 0., 0., 0., 0., 0., 0., 0., 1., 0., 0., 0., 0.]);
+        let b = DMatrix::from_row_slice(4, 2, &[0., 0., 1., 0., 0., 0., 0., 1.]);
+        // Translation ω = 0.1 (ζ = 0.5), attitude ω = 2 (ζ = 0.7).
+        let k = DMatrix::from_row_slice(2, 4, &[0.01, 0.1, 0., 0., 0., 0., 4.0, 2.8]);
+        let rates = loop_rates(&a, &b, &k, 0.1, &[0, 1], &[2, 3]);
+        assert!((rates.translation - 0.1).abs() < 1e-12, "{rates:?}");
+        assert!((rates.attitude - 2.0).abs() < 1e-12, "{rates:?}");
+        assert!((rates.fastest - 2.0).abs() < 1e-12);
+        assert!(rates.sampled_radius < 1.0, "{rates:?}");
+        assert_eq!(rates.fastest_loop(), "attitude");
+        let nan = DMatrix::from_element(4, 4, f64::NAN);
+        assert!(loop_rates(&nan, &b, &k, 0.1, &[0, 1], &[2, 3]).fastest.is_nan());
+    }
+
+    /// The sampled loop of one double integrator ẍ = u, u = −k_p x − k_d ẋ held
+    /// over P, against its closed form: x_{k+1} = Φ x_k with
+    /// Φ = [[1 − k_pP²/2, P − k_dP²/2], [−k_pP, 1 − k_dP]]; and the stability
+    /// limits of the module documentation (ζ = 1: |λ|P = 1; ζ = 0.707:
+    /// |λ|P = √2).
+    #[test]
+    fn the_sampled_radius_has_its_closed_form_and_limits() {
+        let a = DMatrix::from_row_slice(2, 2, &[0.0, 1.0, 0.0, 0.0]);
+        let b = DMatrix::from_row_slice(2, 1, &[0.0, 1.0]);
+        let (kp, kd, p) = (0.5, 0.9, 1.3);
+        let k = DMatrix::from_row_slice(1, 2, &[kp, kd]);
+        let phi = DMatrix::from_row_slice(2, 2, &[1.0 - kp * p * p / 2.0, p - kd * p * p / 2.0, -kp * p, 1.0 - kd * p]);
+        let expected = phi.complex_eigenvalues().iter().map(|l| l.norm()).fold(0.0, f64::max);
+        assert!((sampled_radius(&a, &b, &k, p) - expected).abs() < 1e-12);
+        // ω = 1 rad/s: k_p = ω², k_d = 2ζω; at the limits ρ = 1.
+        for (zeta, limit) in [(1.0, 1.0), (std::f64::consts::FRAC_1_SQRT_2, std::f64::consts::SQRT_2)] {
+            let k = DMatrix::from_row_slice(1, 2, &[1.0, 2.0 * zeta]);
+            let fastest = loop_rates(&a, &b, &k, 1.0, &[0, 1], &[]).fastest;
+            assert!((fastest - 1.0).abs() < 1e-6, "{fastest}");
+            assert!(sampled_radius(&a, &b, &k, limit * 0.99) < 1.0, "ζ = {zeta}");
+            assert!(sampled_radius(&a, &b, &k, limit * 1.01) > 1.0, "ζ = {zeta}");
+        }
+    }
+}

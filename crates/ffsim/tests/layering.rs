@@ -1,0 +1,123 @@
+//! The layering of the library, checked over its source: every module may
+//! name only the modules below it (DESIGN §2, CONVENTIONS "layers look down
+//! only"). Above all, the flight software (`gnc`) names nothing of the truth
+//! side — `dynamics`, `sensors`, `actuators`, `sim` — nor `scenario`: it
+//! sees measurements and its own configuration only (docs/theory.md §8).
+//!
+//! The check reads every code line (comments excluded) of each module's
+//! files for `crate::<module>` and fails on a module its layer may not name.
+//! A `super::` path cannot leave a module's own folder without naming
+//! `crate::`, except from a top-level file, which the check also covers.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// Each top-level module and the modules it may name (itself implied).
+const ALLOWED: &[(&str, &[&str])] = &[
+    ("random", &[]),
+    ("event_log", &[]),
+    ("astro", &[]),
+    ("env", &["astro"]),
+    ("dynamics", &["astro", "env"]),
+    ("gnc", &["astro", "env", "random", "event_log"]),
+    ("sensors", &["astro", "env", "dynamics", "gnc", "random"]),
+    ("actuators", &["astro", "env", "dynamics", "gnc", "random"]),
+    ("scenario", &["astro", "env", "dynamics", "gnc", "sensors", "actuators", "random"]),
+    ("sim", &["astro", "env", "dynamics", "gnc", "sensors", "actuators", "scenario", "random", "event_log"]),
+    ("eval", &["astro", "env", "dynamics", "random"]),
+];
+
+fn files(dir: &Path, out: &mut Vec<PathBuf>) {
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.is_dir() {
+            files(&path, out);
+        } else if path.extension().is_some_and(|e| e == "rs") {
+            out.push(path);
+        }
+    }
+}
+
+/// The `crate::<name>` references on the code lines of `text`.
+fn references(text: &str) -> Vec<(usize, String)> {
+    let mut out = Vec::new();
+    for (number, line) in text.lines().enumerate() {
+        let code = line.trim_start();
+        if code.starts_with("//") {
+            continue;
+        }
+        let code = code.split("//").next().unwrap_or("");
+        let mut rest = code;
+        while let Some(at) = rest.find("crate::") {
+            let after = &rest[at + "crate::".len()..];
+            let name: String = after.chars().take_while(|c| c.is_alphanumeric() || *c == '_').collect();
+            out.push((number + 1, name));
+            rest = after;
+        }
+        // `use crate::{a, b}` names several.
+        if let Some(at) = code.find("crate::{") {
+            let inner = &code[at + "crate::{".len()..];
+            for part in inner.split([',', '}']) {
+                let name: String = part.trim().chars().take_while(|c| c.is_alphanumeric() || *c == '_').collect();
+                if !name.is_empty() {
+                    out.push((number + 1, name));
+                }
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn layers_look_down_only() {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let allowed: BTreeMap<&str, &[&str]> = ALLOWED.iter().copied().collect();
+    let mut violations = Vec::new();
+    let mut checked = 0;
+    for (module, may_name) in &allowed {
+        let mut paths = Vec::new();
+        let folder = src.join(module);
+        if folder.is_dir() {
+            files(&folder, &mut paths);
+        }
+        let file = src.join(format!("{module}.rs"));
+        if file.is_file() {
+            paths.push(file);
+        }
+        assert!(!paths.is_empty(), "module {module} has no source");
+        for path in paths {
+            let text = std::fs::read_to_string(&path).unwrap();
+            for (line, name) in references(&text) {
+                checked += 1;
+                if name != *module && !may_name.contains(&name.as_str()) && allowed.contains_key(name.as_str()) {
+                    violations.push(format!("{}:{line}: {module} names crate::{name}", path.display()));
+                }
+            }
+        }
+    }
+    assert!(checked > 100, "the check saw only {checked} references: is it reading the code?");
+    assert!(violations.is_empty(), "layering broken:\n{}", violations.join("\n"));
+}
+
+/// Every top-level module of lib.rs is in the table (a new module must be
+/// placed in the layering).
+#[test]
+fn every_module_has_a_layer() {
+    let lib = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("src/lib.rs")).unwrap();
+    for line in lib.lines() {
+        if let Some(name) = line.strip_prefix("pub mod ").or_else(|| line.strip_prefix("mod ")) {
+            let name = name.trim_end_matches(';');
+            assert!(ALLOWED.iter().any(|(m, _)| *m == name), "lib.rs module {name} is not in the layering table");
+        }
+    }
+}
+
+/// The check catches a violation (it is not vacuous).
+#[test]
+fn the_check_sees_a_violation() {
+    let found = references(
+        "use crate::dynamics::formation::SpacecraftTruth;\n// crate::sim in a comment\nlet x = crate::sim::run;",
+    );
+    assert_eq!(found, vec![(1, "dynamics".to_string()), (3, "sim".to_string())]);
+    assert_eq!(references("use crate::{astro, sim};").iter().filter(|(_, n)| n == "sim").count(), 1);
+}

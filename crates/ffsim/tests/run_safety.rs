@@ -1,0 +1,247 @@
+//! A run protects its user (issue #10): a loop too fast for its tick is
+//! refused before the run, or stops within a few simulated seconds with the
+//! cause when allowed; a target path through the chief is refused; keep-out
+//! entries are events; the step, row, tick and wall-clock budgets hold; an
+//! interrupt ends a run cleanly.
+
+mod common;
+
+use common::*;
+use ffsim::scenario::presets::Preset;
+use ffsim::scenario::schema::{DeputySection, ScenarioFile};
+use ffsim::scenario::validate;
+use ffsim::sim::{run, run_with, RunOptions, RunStatus, SimError};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+
+/// The sample mission, one hour, point mass, with an attitude loop too fast
+/// for its 1 s tick (torque size ×4: its fastest mode at 2.9 rad/s, 91 % of
+/// the Nyquist rate π rad/s; the loop sampled every second has a spectral
+/// radius of 2.0).
+fn too_fast(allow: bool) -> ScenarioFile {
+    preset_file(Preset::FormationKeeping, |f| {
+        f.duration_s = 3600.0;
+        point_mass(f);
+        keplerian(f);
+        control(f, 0).weights.torque_n_m = 4e-3;
+        control(f, 0).allow_fast_loop = allow;
+    })
+}
+
+#[test]
+fn a_loop_too_fast_for_its_tick_is_refused() {
+    let scenario = validate(too_fast(false), "fast.toml").unwrap();
+    let e = match run(&scenario, |_| Ok(())) {
+        Err(SimError::Scenario(e)) => e,
+        other => panic!("expected a refusal, got {other:?}"),
+    };
+    let text = e.to_string();
+    eprintln!("{text}");
+    assert!(text.starts_with("fast.toml: deputy[0].control.weights: "), "{text}");
+    assert!(text.contains("Nyquist") && text.contains("allow_fast_loop = true"), "{text}");
+    assert!(text.contains("attitude loop"), "{text}");
+    // The same refusal from the checks alone (`ffsim validate`).
+    assert!(matches!(ffsim::sim::preflight(&scenario), Err(SimError::Scenario(_))));
+}
+
+#[test]
+fn an_allowed_fast_loop_diverges_and_stops_with_its_cause() {
+    let scenario = validate(too_fast(true), "fast.toml").unwrap();
+    let summary = run(&scenario, |_| Ok(())).unwrap();
+    eprintln!("{:?}\n{:?}", summary.error, summary.warnings);
+    assert_eq!(summary.status, RunStatus::Failed);
+    assert_eq!(summary.stop.as_ref().map(|s| s.kind), Some("divergence"));
+    let error = summary.error.unwrap();
+    assert!(error.contains("deputy1 angular rate") && error.contains("exceeds the 1 rad/s limit"), "{error}");
+    assert!(error.contains("is too fast for the 1 s control period"), "{error}");
+    // Within seconds of simulated time, so within seconds of wall time.
+    assert!(summary.simulated_s < 60.0, "{}", summary.simulated_s);
+    assert!(summary.output_rows >= 1, "the rows before the divergence are kept");
+    assert!(
+        summary.warnings.iter().any(|w| w.contains("allow_fast_loop = true: run anyway")),
+        "{:?}",
+        summary.warnings
+    );
+}
+
+/// A relative orbit whose along-track excursion reaches the chief: centred
+/// 40 m behind with a 20 m radial amplitude (its along-track swing is ±40 m)
+/// and no cross-track motion, it passes through the chief when the radial
+/// offset crosses zero.
+#[test]
+fn a_target_through_the_chief_is_refused_before_the_run() {
+    let scenario = preset(Preset::FormationKeeping, |f| {
+        f.duration_s = 7200.0;
+        keplerian(f);
+        let t = &mut f.deputies[0].guidance.as_mut().unwrap().translation;
+        (t.along_track_m, t.iy_m) = (Some(-40.0), None);
+    });
+    let e = match run(&scenario, |_| panic!("no row may be written")) {
+        Err(SimError::Scenario(e)) => e,
+        other => panic!("expected a refusal, got {other:?}"),
+    };
+    eprintln!("{e}");
+    assert_eq!(e.key, "deputy[0].guidance.translation");
+    assert!(e.detail.contains("from the chief at t = ") && e.detail.contains("keep_out_radius_m = 5 m"), "{e}");
+}
+
+/// Two deputies, one drifting through the other's position: the keep-out
+/// entry is an event with its time and range, the minimum separation is
+/// reported, and a warning says so; the run goes on. (Without control the
+/// boundaries, where separations are checked, are the output times.)
+#[test]
+fn a_keep_out_entry_is_an_event() {
+    let scenario = preset(Preset::Pair, |f| {
+        f.duration_s = 120.0;
+        f.output_interval_s = 10.0;
+        f.deputies = vec![
+            DeputySection::at([0.0, 60.0, 0.0], [0.0, 0.0, 0.0]),
+            DeputySection::at([0.0, 100.0, 0.0], [0.0, -1.0, 0.0]),
+        ];
+    });
+    let summary = completed(&scenario);
+    eprintln!("{:?} min {}", summary.events, summary.min_separation_m);
+    assert_eq!(summary.event_counts.get("keep_out"), Some(&1));
+    let e = &summary.events[0];
+    assert!(e.time_s > 30.0 && e.time_s <= 40.0 && e.detail.contains("deputy2 within"), "{e:?}");
+    assert!(summary.min_separation_m < 5.0, "{}", summary.min_separation_m);
+    assert!(summary.warnings.iter().any(|w| w.contains("keep-out")), "{:?}", summary.warnings);
+}
+
+/// The budgets of validation: rows, ticks and RK4 steps per output, each
+/// refused with its key and raised by `[safety]`.
+#[test]
+fn budgets_are_checked_before_the_run() {
+    let refused = |edit: &dyn Fn(&mut ScenarioFile)| {
+        let mut f = Preset::FormationKeeping.file().unwrap();
+        edit(&mut f);
+        validate(f, "b.toml").unwrap_err()
+    };
+    let e = refused(&|f| f.output_interval_s = 1e-3);
+    assert_eq!(e.key, "output_interval_s");
+    assert!(e.detail.contains("safety.max_output_rows"), "{e}");
+    let e = refused(&|f| f.control_period_s = Some(1e-4));
+    assert_eq!(e.key, "control_period_s");
+    assert!(e.detail.contains("safety.max_ticks"), "{e}");
+    let e = refused(&|f| {
+        f.integrator.method = ffsim::scenario::schema::MethodKind::Rk4;
+        (f.integrator.relative_tolerance, f.integrator.absolute_tolerance) = (None, None);
+        f.integrator.step_s = Some(1e-300);
+    });
+    assert_eq!(e.key, "integrator.step_s");
+    let e = refused(&|f| f.duration_s = 1e12);
+    assert!(e.key == "output_interval_s", "{e}");
+    // Raised, the rows are accepted.
+    let mut f = Preset::FormationKeeping.file().unwrap();
+    f.output_interval_s = 1e-1;
+    f.safety.max_output_rows = Some(1_000_000_000);
+    validate(f, "b.toml").unwrap();
+}
+
+/// The integrator's step budget per output interval stops a run whose step
+/// count explodes (here simply a tiny budget).
+#[test]
+fn the_step_budget_stops_the_run() {
+    let scenario = preset(Preset::Pair, |f| {
+        f.duration_s = 600.0;
+        f.output_interval_s = 300.0;
+        f.safety.max_steps_per_output = Some(3);
+    });
+    let summary = run(&scenario, |_| Ok(())).unwrap();
+    assert_eq!(summary.status, RunStatus::Failed);
+    let error = summary.error.unwrap();
+    assert!(error.contains("3 integrator steps since the last output"), "{error}");
+    assert_eq!(summary.output_rows, 1);
+}
+
+/// `safety.max_wall_s` ends a run as `"timeout"` with its rows; an interrupt
+/// flag raised during the run ends it as `"interrupted"`.
+#[test]
+fn timeout_and_interrupt_end_a_run_cleanly() {
+    let scenario = preset(Preset::FormationKeeping, |f| f.safety.max_wall_s = Some(0.05));
+    let mut rows = 0;
+    let summary = run(&scenario, |_| {
+        rows += 1;
+        Ok(())
+    })
+    .unwrap();
+    assert_eq!(summary.status, RunStatus::Timeout, "{:?}", summary.error);
+    assert!(summary.simulated_s < scenario.duration_s && summary.output_rows == rows && rows >= 1);
+    assert!(summary.error.unwrap().contains("safety.max_wall_s = 0.05 s"));
+
+    let flag = Arc::new(AtomicBool::new(false));
+    let options = RunOptions { interrupt: Some(flag.clone()) };
+    let scenario = preset(Preset::FormationKeeping, |_| {});
+    let summary = run_with(
+        &scenario,
+        &options,
+        &mut |p| {
+            if p.rows == 3 {
+                flag.store(true, Ordering::Relaxed);
+            }
+        },
+        |_| Ok(()),
+    )
+    .unwrap();
+    assert_eq!(summary.status, RunStatus::Interrupted);
+    assert_eq!(summary.output_rows, 3);
+    assert_eq!(summary.stop.as_ref().map(|s| s.kind), Some("interrupted"));
+}
+
+/// An uncontrolled deputy beyond `safety.max_range_m` stops the run, and the
+/// cause says it is not controlled.
+#[test]
+fn a_deputy_flying_off_stops_the_run() {
+    let scenario = preset(Preset::Pair, |f| {
+        f.deputies[0].velocity_hill_m_s = vec![0.0, 0.0, 5.0];
+        f.safety.max_range_m = Some(1000.0);
+    });
+    let summary = run(&scenario, |_| Ok(())).unwrap();
+    let error = summary.error.unwrap();
+    assert!(error.contains("deputy1 range from the chief") && error.contains("it is not controlled"), "{error}");
+    assert!(summary.simulated_s < 300.0, "{}", summary.simulated_s);
+}
+
+/// The limit the bandwidth check rests on, measured on the closed loop: an
+/// attitude loop designed critically damped (ζ = 1 about its fastest axis,
+/// Bryson sizes chosen for it) converges at |λ|P = 0.9 and diverges at 1.1,
+/// the double-integrator limit |λ|P = 1 of `gnc::control::bandwidth`; the
+/// sampled-loop radius of the check says the same (below and above 1).
+#[test]
+fn a_critically_damped_loop_diverges_at_its_limit() {
+    let outcome = |r: f64| {
+        let scenario = preset(Preset::FormationKeeping, |f| {
+            f.duration_s = 1200.0;
+            f.output_interval_s = 60.0;
+            point_mass(f);
+            keplerian(f);
+            // Double integrator θ̈ = τ/J per axis (J the smallest principal
+            // moment): ω_n² = τ_s/(J θ_s) and ζ = 1 for ω_s = τ_s/(√2 J ω_n).
+            let j = 7.99;
+            let (torque, omega_n) = (1e-3, r);
+            let theta = torque / (j * omega_n * omega_n);
+            let rate = torque / (2f64.sqrt() * j * omega_n);
+            let c = control(f, 0);
+            c.weights.torque_n_m = torque;
+            c.weights.attitude_deg = theta.to_degrees();
+            c.weights.rate_deg_s = rate.to_degrees();
+            c.allow_fast_loop = true;
+            c.settling_time_s = Some(600.0);
+            // A fast loop taking out a 75° error spins past 1 rad/s on the
+            // way, stable or not: the divergence limit is raised.
+            f.safety.max_angular_rate_rad_s = Some(20.0);
+        });
+        let summary = run(&scenario, |_| Ok(())).unwrap();
+        let c = summary.deputies[0].control.clone().unwrap();
+        let loops = c.loop_rates.unwrap();
+        eprintln!("r = {r}: {:?} {:?} {:?}", loops, summary.error, c.metrics.attitude_error_max_rad);
+        (summary.status, loops, c.metrics.attitude_error_max_rad)
+    };
+    let (status, loops, error) = outcome(0.9);
+    assert_eq!(status, RunStatus::Completed);
+    assert!((loops.attitude_rad_s / 0.9 - 1.0).abs() < 0.1, "{loops:?}");
+    assert!(loops.sampled_radius < 1.0 && error < 1e-6, "{loops:?} {error}");
+    let (status, loops, error) = outcome(1.1);
+    assert!(loops.sampled_radius > 1.0, "{loops:?}");
+    assert!(status == RunStatus::Failed || error > 0.1, "{status:?} {error}");
+}
