@@ -12,8 +12,8 @@ use ffsim::scenario::Scenario;
 use ffsim::sim::{run, RunStatus};
 
 /// With a Keplerian truth the relative-orbit target is natural and the loop
-/// brings the 5 m / 20° initial error down to round-off (observed 2e-9 m,
-/// 8e-9 rad RMS after 40 min): the controller, guidance, error state,
+/// brings the 45 m / 75° initial error down to round-off (observed 3e-9 m,
+/// 7e-10 rad RMS after 40 min): the controller, guidance, error state,
 /// wrench application and metrics fit together.
 #[test]
 fn keplerian_truth_converges_to_the_target() {
@@ -28,8 +28,8 @@ fn keplerian_truth_converges_to_the_target() {
     eprintln!("{m:?}");
     assert_eq!((c.design, c.order, c.inputs, m.ticks), ("sdre", 12, 6, 3600));
     assert_eq!((c.knowledge, c.actuation, c.errors_from), ("ideal", "ideal", "truth"));
-    assert!(m.position_error_rms_m < 1e-8, "{m:?}");
-    assert!(m.attitude_error_rms_rad < 3e-8, "{m:?}");
+    assert!(m.position_error_rms_m < 5e-9, "{m:?}");
+    assert!(m.attitude_error_rms_rad < 1.5e-9, "{m:?}");
     assert!(m.settling_time_s.unwrap() < 2400.0, "{m:?}");
     assert!(m.delta_v_m_s > 0.1 && m.delta_v_m_s < 2.0, "{m:?}");
     assert_eq!(c.gain_update_failures, 0);
@@ -37,9 +37,11 @@ fn keplerian_truth_converges_to_the_target() {
 }
 
 /// With J2..J6 in the truth (not in the SDC model, and not in the Keplerian
-/// target) the error stays at the centimetre level (observed 2.7 cm RMS):
-/// the controller holds the formation against the unmodelled differential
-/// gravity.
+/// target) the error stays at the centimetre level (observed 2.6 cm RMS
+/// after the first hour): the controller holds the formation against the
+/// unmodelled differential gravity, and pays for it: 0.032 m/s per day
+/// after settling, sixty times the J2-free sample mission's 0.00052
+/// (`tests/shipped.rs`).
 #[test]
 fn zonal_truth_is_held_to_centimetres() {
     let scenario = preset(Preset::FormationKeeping, |f| {
@@ -48,12 +50,15 @@ fn zonal_truth_is_held_to_centimetres() {
     });
     let m = control_of(&completed(&scenario), 0).metrics;
     eprintln!("{m:?}");
-    assert!(m.position_error_rms_m > 0.02 && m.position_error_rms_m < 0.035, "{m:?}");
+    assert!(m.position_error_rms_m > 0.02 && m.position_error_rms_m < 0.03, "{m:?}");
     assert!(m.attitude_error_max_rad < 1e-4, "{m:?}");
+    let per_day = m.delta_v_per_day_after_settling_m_s;
+    assert!(per_day > 0.028 && per_day < 0.036, "{m:?}");
 }
 
 /// The textbook LQR baseline on the same case: one gain update in the run,
-/// and it converges too (Keplerian truth).
+/// and it converges too (Keplerian truth), to 0.2 mm RMS (its linear
+/// feed-forward leaves what the SDRE's nonlinear one cancels).
 #[test]
 fn the_lqr_baseline_runs_the_same_case() {
     let scenario = preset(Preset::FormationKeeping, |f| {
@@ -66,7 +71,7 @@ fn the_lqr_baseline_runs_the_same_case() {
     let c = control_of(&completed(&scenario), 0);
     eprintln!("{:?}", c.metrics);
     assert_eq!((c.design, c.sdre_updates), ("lqr", 1));
-    assert!(c.metrics.position_error_rms_m < 1e-3, "{:?}", c.metrics);
+    assert!(c.metrics.position_error_rms_m < 0.25e-3, "{:?}", c.metrics);
 }
 
 /// No torque authority: every gain update is reported, with its time, as
@@ -138,7 +143,7 @@ fn control_sections_are_validated() {
 
 /// The flight software's own constants (`[deputy.control.model]`): the
 /// defaults are the truth's; a mass 10 % off and a μ 1e-6 off still fly, with
-/// a larger error than the matched model (the mismatch is felt).
+/// the mismatch felt: 12 µm against 3 nm RMS (Keplerian truth).
 #[test]
 fn the_flight_software_constants_are_its_own() {
     let scenario = |mass: Option<f64>, mu: Option<f64>| {
@@ -159,8 +164,8 @@ fn the_flight_software_constants_are_its_own() {
     let off = control_of(&completed(&scenario(Some(132.0), Some(ffsim::astro::constants::GM_EARTH * (1.0 + 1e-6)))), 0)
         .metrics;
     eprintln!("matched {exact:?}\nmismatched {off:?}");
-    assert!(off.position_error_rms_m > 10.0 * exact.position_error_rms_m, "{off:?} vs {exact:?}");
-    assert!(off.position_error_rms_m < 1e-3, "{off:?}");
+    assert!(off.position_error_rms_m > 1000.0 * exact.position_error_rms_m, "{off:?} vs {exact:?}");
+    assert!(off.position_error_rms_m < 2e-5, "{off:?}");
 }
 
 /// A hold point 100 m behind the chief with J2..J6 in the truth: a flight
@@ -190,7 +195,7 @@ fn a_j2_aware_flight_software_holds_a_point_against_j2() {
 
 /// Sun pointing through the loop: the sample mission with body +x on the Sun
 /// for two hours tracks its attitude to milliarcseconds (observed 0.0015″
-/// RMS) while holding the J2-free target.
+/// RMS after the first hour) while holding the J2-free target.
 #[test]
 fn sun_pointing_is_tracked() {
     let scenario = preset(Preset::FormationKeeping, |f| {
@@ -199,7 +204,7 @@ fn sun_pointing_is_tracked() {
     });
     let m = control_of(&completed(&scenario), 0).metrics;
     eprintln!("{m:?}");
-    assert!(m.attitude_error_rms_rad < 0.003 * ARCSEC, "{m:?}");
+    assert!(m.attitude_error_rms_rad < 0.002 * ARCSEC, "{m:?}");
     assert!(m.position_error_max_m < 1e-3, "{m:?}");
 }
 
@@ -249,4 +254,70 @@ fn shipped_scenarios_are_valid() {
             ffsim::sim::preflight(&Scenario::from_file(&path).unwrap()).unwrap();
         }
     }
+}
+
+/// Twelve inputs through the whole loop: each axis of the ideal wrench as an
+/// opposed pair (D = [d, −d] per axis, and G likewise), on board and in the
+/// flight software's model, each input of size s/√2. The pair's optimal split
+/// is ±v/2 with the cost of one input of size s, so the closed loop is the
+/// six-input one: the same errors and Δv to rounding, with a 12-wide
+/// command, margin and feed-forward.
+#[test]
+fn a_twelve_input_layout_flies_like_the_wrench() {
+    use ffsim::gnc::model::ActuationModel;
+    use nalgebra::{DVector, Matrix3xX};
+    let six = preset(Preset::FormationKeeping, |f| {
+        f.duration_s = 3600.0;
+        point_mass(f);
+        keplerian(f);
+        control(f, 0).settling_time_s = Some(1800.0);
+    });
+    let ideal = ActuationModel::ideal_wrench();
+    let (mut force, mut torque) = (Matrix3xX::zeros(12), Matrix3xX::zeros(12));
+    for j in 0..6 {
+        force.set_column(2 * j, &ideal.force().column(j));
+        force.set_column(2 * j + 1, &(-ideal.force().column(j)));
+        torque.set_column(2 * j, &ideal.torque().column(j));
+        torque.set_column(2 * j + 1, &(-ideal.torque().column(j)));
+    }
+    let pairs = ActuationModel::new(force, torque).unwrap();
+    let mut twelve = six.clone();
+    let deputy = &mut twelve.deputies[0];
+    deputy.actuation = pairs.clone();
+    let fsw = &mut deputy.control.as_mut().unwrap().flight_software;
+    let sizes = fsw.controller.weights.input_sizes.clone();
+    fsw.actuation = pairs;
+    fsw.controller.weights.input_sizes =
+        DVector::from_iterator(12, (0..12).map(|j| sizes[j / 2] / std::f64::consts::SQRT_2));
+    let (a, b) = (control_of(&completed(&six), 0), control_of(&completed(&twelve), 0));
+    assert_eq!((a.inputs, b.inputs), (6, 12));
+    let (a, b) = (a.metrics, b.metrics);
+    eprintln!("six {a:?}\ntwelve {b:?}");
+    let close = |x: f64, y: f64| (x - y).abs() <= 1e-6 * x.abs().max(y.abs());
+    assert!(close(a.delta_v_m_s, b.delta_v_m_s) && close(a.force_max_n, b.force_max_n), "{a:?} vs {b:?}");
+    assert!((a.position_error_rms_m - b.position_error_rms_m).abs() < 1e-9, "{a:?} vs {b:?}");
+    assert!((a.attitude_error_rms_rad - b.attitude_error_rms_rad).abs() < 1e-9);
+}
+
+/// With ideal sensors the flight software's own error state and the truth's
+/// metrics (the target re-evaluated at the true chief by a guidance of their
+/// own) agree at every tick — observed bit for bit: the two paths compute
+/// the same thing independently.
+#[test]
+fn with_ideal_knowledge_the_flight_software_sees_the_truth() {
+    let scenario = preset(Preset::FormationKeeping, |f| f.duration_s = 600.0);
+    let mut sim = ffsim::sim::Simulation::new(&scenario).unwrap();
+    let mut worst: (f64, f64) = (0.0, 0.0);
+    for k in 0..600 {
+        sim.advance_to(k as f64).unwrap();
+        sim.tick().unwrap();
+        let x = sim.flight_software("deputy1").unwrap().error_state();
+        let truth = sim.metrics("deputy1").unwrap().last();
+        let fsw_position = nalgebra::Vector3::new(x[0], x[1], x[2]);
+        let fsw_angle = 4.0 * nalgebra::Vector3::new(x[6], x[7], x[8]).norm().atan();
+        worst.0 = worst.0.max((fsw_position - truth.position_hill_m).norm());
+        worst.1 = worst.1.max((fsw_angle - truth.attitude_rad).abs());
+    }
+    eprintln!("largest difference: {:e} m, {:e} rad", worst.0, worst.1);
+    assert!(worst.0 < 1e-9 && worst.1 < 1e-12, "{worst:?}");
 }

@@ -3,8 +3,8 @@
 //! axis, rates up to 1 deg/s per axis, about the target at the epoch; zonal
 //! J2..J6 truth, the J2-free target, SDRE at 1 Hz, perfect knowledge, ideal
 //! actuation. Every case must settle (position within 1 mm and attitude
-//! within 0.01°) and stay settled; the worst settling time (975 s) is
-//! asserted near. Seeded (`ffsim::random`), two threads.
+//! within 0.01°) and stay settled; the worst settling time (observed 970 s)
+//! is asserted near. Seeded (`ffsim::random`), two threads.
 
 mod common;
 
@@ -33,19 +33,32 @@ fn base() -> ScenarioFile {
     })
 }
 
-/// The base scenario with deputy 0 started at the target plus the given
-/// errors (position, attitude about `axis` by `angle`, rate).
-fn dispersed(base: &ScenarioFile, e_p: Vector3<f64>, axis: Vector3<f64>, angle: f64, e_w: Vector3<f64>) -> Scenario {
+/// The target at the epoch and the chief's Hill frame rate there (the same
+/// for every case).
+fn target_at_epoch(base: &ScenarioFile) -> (ffsim::gnc::model::TargetState, Vector3<f64>) {
     let plain = validate(base.clone(), "leo-formation-keeping.toml").unwrap();
     let (position, velocity) = plain.chief.elements.to_cartesian(GM_EARTH).unwrap();
     let chief = ChiefState::keplerian(GM_EARTH, position, velocity).view().unwrap();
     let config = &plain.deputies[0].control.as_ref().unwrap().flight_software.guidance;
-    let target = Guidance::new(config).evaluate(0.0, &chief).unwrap();
+    (Guidance::new(config).evaluate(0.0, &chief).unwrap(), chief.hill.angular_velocity_hill)
+}
+
+/// The base scenario with deputy 0 started at the target plus the given
+/// errors (position, attitude about `axis` by `angle`, rate).
+fn dispersed(
+    base: &ScenarioFile,
+    at_epoch: &(ffsim::gnc::model::TargetState, Vector3<f64>),
+    e_p: Vector3<f64>,
+    axis: Vector3<f64>,
+    angle: f64,
+    e_w: Vector3<f64>,
+) -> Scenario {
+    let (target, hill_rate) = at_epoch;
     // [BT] for the error rotation, [BH] = [BT][TH]; rates relative to H.
     let bt = *Mrp::from_vector(axis.normalize() * (angle / 4.0).tan()).to_dcm().matrix();
     let th: Matrix3<f64> = target.hill_from_target.transpose();
     let bh = bt * th;
-    let omega_th = target.rates.omega - th * chief.hill.angular_velocity_hill;
+    let omega_th = target.rates.omega - th * hill_rate;
     let mut file = base.clone();
     let deputy = &mut file.deputies[0];
     deputy.position_hill_m = (target.position + e_p).as_slice().to_vec();
@@ -59,6 +72,7 @@ fn dispersed(base: &ScenarioFile, e_p: Vector3<f64>, axis: Vector3<f64>, angle: 
 #[test]
 fn every_dispersed_case_settles() {
     let base = base();
+    let at_epoch = target_at_epoch(&base);
     let mut rng = SeededRng::new(0x5eed_0fd1_5e75_1234);
     let cases: Vec<_> = (0..CASES)
         .map(|_| {
@@ -66,7 +80,7 @@ fn every_dispersed_case_settles() {
             let axis = rng.vector(1.0);
             let angle = (rng.symmetric() * 0.5 + 0.5) * 30f64.to_radians();
             let e_w = rng.vector(1f64.to_radians());
-            dispersed(&base, e_p, axis, angle, e_w)
+            dispersed(&base, &at_epoch, e_p, axis, angle, e_w)
         })
         .collect();
     let results: Vec<(usize, Option<f64>, f64, f64)> = std::thread::scope(|scope| {

@@ -22,7 +22,9 @@ pub(crate) fn balanced(a: &DMatrix<f64>) -> DMatrix<f64> {
                 c += b[(j, i)].abs();
                 r += b[(i, j)].abs();
             }
-            if c == 0.0 || r == 0.0 {
+            // A zero row or column needs no balancing; a non-finite one
+            // cannot be balanced (∞ ≥ 2·∞ would never stop halving).
+            if c == 0.0 || r == 0.0 || !c.is_finite() || !r.is_finite() {
                 continue;
             }
             let s = c + r;
@@ -54,6 +56,16 @@ pub(crate) fn balanced(a: &DMatrix<f64>) -> DMatrix<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A matrix with an infinite entry is returned, not balanced forever.
+    #[test]
+    fn a_non_finite_matrix_does_not_hang() {
+        let a = DMatrix::from_row_slice(2, 2, &[0.5, f64::INFINITY, 0.0, 2.0]);
+        let b = balanced(&a);
+        assert_eq!(b[(0, 1)], f64::INFINITY);
+        let nan = DMatrix::from_row_slice(2, 2, &[f64::NAN, 1.0, 1.0, 1.0]);
+        assert!(balanced(&nan)[(0, 0)].is_nan());
+    }
 
     #[test]
     fn keeps_eigenvalues_and_evens_out_norms() {

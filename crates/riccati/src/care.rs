@@ -708,6 +708,11 @@ impl Evaluator {
         iterations: usize,
         refinement_steps: usize,
     ) -> Result<Diagnostics, RiccatiError> {
+        if !x.iter().all(|v| v.is_finite()) {
+            return Err(RiccatiError::NoStabilisingSolution(
+                "the computed X is not finite (its entries overflow)".into(),
+            ));
+        }
         self.closed.copy_from(a);
         mul_into(&mut self.closed, -1.0, g, x, 1.0);
         // Eigenvalues only (no Schur vectors). Very non-normal closed loops

@@ -16,7 +16,7 @@
 //! direction drifts by 0.16° over 50 years.
 //!
 //! Checked against JPL DE421 (the geometric geocentric Sun) over 2000–2049:
-//! within 45″ in direction (observed 32″, `docs/validation.md`). For pointing targets; the
+//! within 35″ in direction (observed 32″, `docs/validation.md`). For pointing targets; the
 //! environment's precise ephemeris is a later issue.
 
 use nalgebra::Vector3;
@@ -60,7 +60,7 @@ mod tests {
     }
 
     /// Against DE421 (tools/reference/gen_sun.py), 60 epochs 2000–2049:
-    /// direction within 45″ (observed 32″; Montenbruck & Gill quote about
+    /// direction within 35″ (observed 32″; Montenbruck & Gill quote about
     /// 1′ for the series), distance within 0.1 %.
     #[test]
     fn matches_de421() {
@@ -74,6 +74,6 @@ mod tests {
             worst = worst.max(angle);
             assert!((got.norm() / 1e3 - c.distance_km).abs() < 1e-3 * c.distance_km);
         }
-        assert!(worst.to_degrees() * 3600.0 < 45.0, "worst direction error {:.1}″", worst.to_degrees() * 3600.0);
+        assert!(worst.to_degrees() * 3600.0 < 35.0, "worst direction error {:.1}″", worst.to_degrees() * 3600.0);
     }
 }

@@ -107,6 +107,16 @@ impl FormationDynamics {
         Self { bodies, forces, torques, epoch_tt_seconds, wrenches }
     }
 
+    /// Add a force model (summed with the others from now on).
+    pub fn add_force(&mut self, force: Box<dyn ForceModel>) {
+        self.forces.push(force);
+    }
+
+    /// Add a torque model.
+    pub fn add_torque(&mut self, torque: Box<dyn TorqueModel>) {
+        self.torques.push(torque);
+    }
+
     /// Apply a body-axes force (N) and torque (N·m) to spacecraft `index`
     /// from now on (until the next call).
     pub fn set_wrench(&mut self, index: usize, force_body: Vector3<f64>, torque_body: Vector3<f64>) {

@@ -1,10 +1,18 @@
 //! The models `ffsim eval` answers, one function each. SI units, radians.
+//!
+//! Every output number goes through `Output`, which refuses a NaN or an
+//! infinity (JSON has neither, and serde_json would print `null`): such a
+//! result is an error line `model "…" produced a non-finite "<key>" (…)`,
+//! never a success with a `null` in it. `null` appears only where it is the
+//! answer (`a` of a parabola).
 
 use super::input::Input;
 use crate::astro::elements::ClassicalElements;
 use crate::astro::kepler;
 use crate::astro::propagation::propagate_two_body;
-use serde_json::{json, Map, Value};
+use nalgebra::{DMatrix, Vector3};
+use riccati::care::{solve_care_with, CareOptions};
+use serde_json::{Map, Value};
 
 /// A model: reads its keys from the input, returns its output keys.
 pub type Model = fn(&Input) -> Result<Map<String, Value>, String>;
@@ -18,31 +26,83 @@ pub fn find(name: &str) -> Option<Model> {
 pub const MODELS: &[(&str, Model)] =
     &[("kepler", kepler), ("coe2rv", coe2rv), ("rv2coe", rv2coe), ("propagate", propagate), ("care", care)];
 
-fn object(value: Value) -> Map<String, Value> {
-    match value {
-        Value::Object(map) => map,
-        _ => unreachable!("json! of an object literal"),
+/// The output keys of one model, each number checked finite as it is added.
+struct Output {
+    model: &'static str,
+    map: Map<String, Value>,
+}
+
+impl Output {
+    fn new(model: &'static str) -> Self {
+        Self { model, map: Map::new() }
+    }
+
+    fn finite(&self, key: &str, values: &[f64]) -> Result<(), String> {
+        match values.iter().find(|x| !x.is_finite()) {
+            Some(bad) => Err(format!("model \"{}\" produced a non-finite \"{key}\" ({bad})", self.model)),
+            None => Ok(()),
+        }
+    }
+
+    fn number(mut self, key: &str, value: f64) -> Result<Self, String> {
+        self.finite(key, &[value])?;
+        self.map.insert(key.into(), Value::from(value));
+        Ok(self)
+    }
+
+    /// A number that may legitimately be absent (`null`).
+    fn optional(self, key: &str, value: Option<f64>) -> Result<Self, String> {
+        match value {
+            Some(value) => self.number(key, value),
+            None => {
+                let mut output = self;
+                output.map.insert(key.into(), Value::Null);
+                Ok(output)
+            }
+        }
+    }
+
+    fn vector(mut self, key: &str, value: &Vector3<f64>) -> Result<Self, String> {
+        self.finite(key, value.as_slice())?;
+        self.map.insert(key.into(), value.iter().copied().map(Value::from).collect());
+        Ok(self)
+    }
+
+    /// A matrix as an array of rows.
+    fn matrix(mut self, key: &str, value: &DMatrix<f64>) -> Result<Self, String> {
+        self.finite(key, value.as_slice())?;
+        let rows = value.row_iter().map(|row| row.iter().copied().map(Value::from).collect::<Value>()).collect();
+        self.map.insert(key.into(), rows);
+        Ok(self)
+    }
+
+    fn done(self) -> Map<String, Value> {
+        self.map
     }
 }
 
 /// `{"e", "M"}` → `{"E", "nu"}` (e < 1), `{"F", "nu"}` (e > 1) or `{"D", "nu"}`
 /// (e = 1, Barker: M = D + D³/3, D = tan(ν/2)). ν is in the revolution of M.
+/// Every finite M has an answer ([`crate::astro::kepler`]: up to |M| =
+/// `f64::MAX`, where F ≈ ln(2|M|/e)).
 fn kepler(input: &Input) -> Result<Map<String, Value>, String> {
     let e = input.number("e")?;
     let m = input.number("M")?;
     if e < 0.0 {
         return Err(format!("\"e\": expected e >= 0, got {e}"));
     }
-    Ok(object(if e < 1.0 {
-        let big_e = kepler::eccentric_from_mean(e, m);
-        json!({ "E": big_e, "nu": kepler::true_from_eccentric(e, big_e) })
+    let output = Output::new("kepler");
+    let output = if e < 1.0 {
+        let big_e = kepler::try_eccentric_from_mean(e, m).map_err(|err| err.to_string())?;
+        output.number("E", big_e)?.number("nu", kepler::true_from_eccentric(e, big_e))?
     } else if e > 1.0 {
-        let f = kepler::hyperbolic_from_mean(e, m);
-        json!({ "F": f, "nu": kepler::true_from_hyperbolic(e, f) })
+        let f = kepler::try_hyperbolic_from_mean(e, m).map_err(|err| err.to_string())?;
+        output.number("F", f)?.number("nu", kepler::true_from_hyperbolic(e, f))?
     } else {
-        let d = kepler::parabolic_from_mean(m);
-        json!({ "D": d, "nu": kepler::true_from_parabolic(d) })
-    }))
+        let d = kepler::try_parabolic_from_mean(m).map_err(|err| err.to_string())?;
+        output.number("D", d)?.number("nu", kepler::true_from_parabolic(d))?
+    };
+    Ok(output.done())
 }
 
 fn elements(input: &Input) -> Result<ClassicalElements, String> {
@@ -60,7 +120,7 @@ fn elements(input: &Input) -> Result<ClassicalElements, String> {
 fn coe2rv(input: &Input) -> Result<Map<String, Value>, String> {
     let mu = input.number("mu")?;
     let (r, v) = elements(input)?.to_cartesian(mu).map_err(|e| e.to_string())?;
-    Ok(object(json!({ "r": r.as_slice(), "v": v.as_slice() })))
+    Ok(Output::new("coe2rv").vector("r", &r)?.vector("v", &v)?.done())
 }
 
 /// `{"mu", "r", "v"}` → `{"p", "a", "e", "i", "raan", "argp", "nu"}`, `a` null
@@ -69,10 +129,9 @@ fn rv2coe(input: &Input) -> Result<Map<String, Value>, String> {
     let mu = input.number("mu")?;
     let (r, v) = (input.vector3("r")?, input.vector3("v")?);
     let el = ClassicalElements::from_cartesian(mu, &r, &v).map_err(|e| e.to_string())?;
-    Ok(object(json!({
-        "p": el.p, "a": el.semi_major_axis(), "e": el.e, "i": el.i,
-        "raan": el.raan, "argp": el.argp, "nu": el.nu,
-    })))
+    let output = Output::new("rv2coe").number("p", el.p)?.optional("a", el.semi_major_axis())?;
+    let output = output.number("e", el.e)?.number("i", el.i)?.number("raan", el.raan)?;
+    Ok(output.number("argp", el.argp)?.number("nu", el.nu)?.done())
 }
 
 /// `{"mu", "r", "v", "dt"}` → `{"r", "v"}`: two-body, any conic, dt of either sign.
@@ -81,15 +140,23 @@ fn propagate(input: &Input) -> Result<Map<String, Value>, String> {
     let (r0, v0) = (input.vector3("r")?, input.vector3("v")?);
     let dt = input.number("dt")?;
     let (r, v) = propagate_two_body(mu, &r0, &v0, dt).map_err(|e| e.to_string())?;
-    Ok(object(json!({ "r": r.as_slice(), "v": v.as_slice() })))
+    Ok(Output::new("propagate").vector("r", &r)?.vector("v", &v)?.done())
 }
 
 /// `{"A", "B", "Q", "R"}` (rows as inner arrays) → `{"X", "residual"}`: the
 /// stabilising solution of `AᵀX + XA − XBR⁻¹BᵀX + Q = 0` ([`riccati::care`])
 /// and its normalised residual; no stabilising solution is an error.
+///
+/// Q must be symmetric and R symmetric positive definite, but Q need not be
+/// positive semidefinite: the solver runs with `require_semidefinite_q: false`
+/// (its default rejects an indefinite Q, which LQR weights never are), so
+/// problems such as CAREX 2.5 (Laub's H∞ example, Q indefinite) are answered
+/// whenever a stabilising solution exists, and are an error line
+/// (`no stabilising solution: …`) when none does.
 fn care(input: &Input) -> Result<Map<String, Value>, String> {
     let (a, b, q, r) = (input.matrix("A")?, input.matrix("B")?, input.matrix("Q")?, input.matrix("R")?);
-    let solution = riccati::care::solve_care(&a, &b, &q, &r).map_err(|e| e.to_string())?;
-    let rows: Vec<Vec<f64>> = solution.x.row_iter().map(|row| row.iter().copied().collect()).collect();
-    Ok(object(json!({ "X": rows, "residual": solution.diagnostics.residual })))
+    let options = CareOptions { require_semidefinite_q: false, ..CareOptions::default() };
+    let solution = solve_care_with(&a, &b, &q, &r, &options).map_err(|e| e.to_string())?;
+    let output = Output::new("care").matrix("X", &solution.x)?;
+    Ok(output.number("residual", solution.diagnostics.residual)?.done())
 }

@@ -108,3 +108,156 @@ fn care_answers_and_reports_no_solution() {
     assert!(fails(r#"{"model": "care", "A": [[0.0, 1.0], [0.0]], "B": [[0.0]], "Q": [[0.0]], "R": [[1.0]]}"#)
         .contains("equal-length rows"));
 }
+
+/// Regression: e = 1.5, M = 1e308 hit an `unreachable!` in the hyperbolic
+/// solver, a panic that ended the stream. Every finite M is answered now, up
+/// to f64::MAX, for every conic (F ≈ ln(2M/e) far out).
+#[test]
+fn kepler_answers_huge_mean_anomalies() {
+    for (e, m) in [(1.5, 1e308), (3.0, 1e308), (3.0, -1e308), (1.0 + f64::EPSILON, f64::MAX), (1e300, -f64::MAX)] {
+        let out = ok(json!({"model": "kepler", "e": e, "M": m}));
+        let f = out["F"].as_f64().unwrap();
+        let asymptote = m.abs().ln() - (0.5 * e).ln();
+        assert!((f.abs() - asymptote).abs() < 1e-12 * asymptote && f.signum() == m.signum(), "{out}");
+        assert!(out["nu"].is_f64(), "{out}");
+    }
+    let para = ok(json!({"model": "kepler", "e": 1.0, "M": f64::MAX}));
+    assert!(para["D"].as_f64().unwrap() > 8e102 && para["nu"].is_f64(), "{para}");
+    let ellipse = ok(json!({"model": "kepler", "e": 0.5, "M": -f64::MAX}));
+    assert!((ellipse["E"].as_f64().unwrap() + f64::MAX).abs() <= 0.5 + f64::MAX * f64::EPSILON, "{ellipse}");
+    assert!(ellipse["nu"].is_f64(), "{ellipse}");
+}
+
+/// Regression: |r0|² or v0² overflowing made `propagate` loop forever.
+#[test]
+fn propagate_rejects_unrepresentable_states_at_once() {
+    let e = fails(r#"{"model": "propagate", "mu": 3.986e14, "r": [1e200, 0, 0], "v": [0, 7.5e3, 0], "dt": 60}"#);
+    assert!(e.contains("out of range") && e.contains("|r0|²"), "{e}");
+    let e = fails(r#"{"model": "propagate", "mu": 3.986e14, "r": [7e6, 0, 0], "v": [1e160, 0, 0], "dt": 60}"#);
+    assert!(e.contains("out of range") && e.contains("v0²"), "{e}");
+    // Escape to |r| ~ 1e310 m: the state itself overflows.
+    let e = fails(r#"{"model": "propagate", "mu": 1, "r": [1, 0, 0], "v": [0, 1e10, 0], "dt": 1e300}"#);
+    assert!(e.contains("overflows"), "{e}");
+}
+
+/// Regression: a result with a NaN or an infinity was printed with `null`s
+/// and counted as a success.
+#[test]
+fn non_finite_results_are_errors() {
+    // √(μ/p) overflows: v is infinite.
+    let e = fails(r#"{"model": "coe2rv", "mu": 1e300, "p": 1e-300, "e": 0.5, "i": 0, "raan": 0, "argp": 0, "nu": 0}"#);
+    assert!(e.contains("model \"coe2rv\" produced a non-finite \"v\""), "{e}");
+    // h²/μ overflows: p is infinite.
+    let e = fails(r#"{"model": "rv2coe", "mu": 1e-300, "r": [7e6, 0, 0], "v": [0, 7e3, 0], "id": 5}"#);
+    assert!(e.contains("model \"rv2coe\" produced a non-finite \"p\""), "{e}");
+    let input = "{\"model\":\"rv2coe\",\"mu\":1e-300,\"r\":[7e6,0,0],\"v\":[0,7e3,0],\"id\":5}\n";
+    let mut output = Vec::new();
+    assert_eq!(run_stream(input.as_bytes(), &mut output).unwrap(), EvalReport { answered: 1, failed: 1 });
+    let line: Value = serde_json::from_slice(&output).unwrap();
+    assert_eq!(line["id"], 5, "{line}");
+    assert!(line.get("p").is_none(), "no partial result: {line}");
+    // A legitimate null is still a success.
+    let rv =
+        ok(json!({"model": "coe2rv", "mu": MU, "p": 1.0e7, "e": 1.0, "i": 0.3, "raan": 0.0, "argp": 0.0, "nu": 0.4}));
+    assert!(ok(json!({"model": "rv2coe", "mu": MU, "r": rv["r"], "v": rv["v"]}))["a"].is_null());
+}
+
+fn stream(input: &[u8], max_line_bytes: usize) -> (EvalReport, Vec<Value>) {
+    let mut output = Vec::new();
+    let report = run_stream_with_limit(input, &mut output, max_line_bytes).unwrap();
+    let lines = String::from_utf8(output).unwrap().lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    (report, lines)
+}
+
+/// Regression: a line that was not UTF-8 ended the whole stream (an I/O error
+/// from `lines()`). It is answered, and the next lines too; `\r\n` endings and
+/// a leading byte-order mark are accepted.
+#[test]
+fn stream_answers_bytes_that_are_not_utf8() {
+    let mut input = b"\xEF\xBB\xBF{\"model\":\"kepler\",\"e\":0.1,\"M\":1.0,\"id\":1}\r\n".to_vec();
+    input.extend_from_slice(b"{\"model\":\"kepler\",\"e\":0.1,\"M\":\"\xFF\xFE\",\"id\":2}\r\n");
+    input.extend_from_slice(b"\r\n");
+    input.extend_from_slice(b"\xC3\n");
+    input.extend_from_slice(b"{\"model\":\"kepler\",\"e\":0.1,\"M\":2.0,\"id\":5}");
+    let (report, lines) = stream(&input, MAX_LINE_BYTES);
+    assert_eq!(report, EvalReport { answered: 4, failed: 2 });
+    assert_eq!(lines.len(), 4);
+    assert_eq!(lines[0]["id"], 1, "{}", lines[0]);
+    assert!(lines[0]["E"].is_f64());
+    assert_eq!(lines[1]["error"], "line 2 is not valid UTF-8 (invalid byte at offset 31)");
+    assert_eq!(lines[2]["error"], "line 4 is not valid UTF-8 (invalid byte at offset 0)");
+    assert_eq!(lines[3]["id"], 5, "the last line needs no line ending");
+}
+
+/// A line over the limit is answered with an error and skipped, and the
+/// stream goes on.
+#[test]
+fn stream_skips_overlong_lines() {
+    let good = "{\"model\":\"kepler\",\"e\":0.1,\"M\":1.0}";
+    let limit = good.len();
+    let long = format!("{{\"model\":\"kepler\",\"e\":0.1,\"M\":1.0,\"pad\":\"{}\"}}", "x".repeat(200));
+    let input = format!("{good}\r\n{long}\n{good}\n{long}\r\n{good}x\n{good}");
+    let (report, lines) = stream(input.as_bytes(), limit);
+    assert_eq!(report, EvalReport { answered: 6, failed: 3 });
+    let errors: Vec<&str> = lines.iter().filter_map(|l| l["error"].as_str()).collect();
+    assert_eq!(
+        errors,
+        [
+            format!("line 2 is longer than {limit} bytes"),
+            format!("line 4 is longer than {limit} bytes"),
+            format!("line 5 is longer than {limit} bytes"),
+        ]
+    );
+    assert!(lines[0]["E"].is_f64() && lines[2]["E"].is_f64() && lines[5]["E"].is_f64());
+}
+
+/// A CAREX record (Abels & Benner 1999) from riccati's fixture, with A, B, Q,
+/// R and X_ref parsed from its decimal strings.
+fn carex_record(id: &str, par: f64) -> Value {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../riccati/tests/data/carex.json");
+    let file: Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let record = file["records"].as_array().unwrap().iter().find(|r| r["id"] == id && r["par"] == par).unwrap();
+    let matrix = |key: &str| -> Value {
+        let rows = record[key].as_array().unwrap();
+        rows.iter()
+            .map(|row| row.as_str().unwrap().split_whitespace().map(|x| x.parse::<f64>().unwrap()).collect::<Value>())
+            .collect()
+    };
+    json!({"A": matrix("A"), "B": matrix("B"), "Q": matrix("Q"), "R": matrix("R"), "X_ref": matrix("X_ref")})
+}
+
+/// Regression: `care` rejected CAREX 2.5 (Laub's H∞ example: Q = [[−10.6,
+/// −4.8], [−4.8, −1.8]] indefinite at ε = 0.1) although it has the stabilising
+/// solution X = [[2, 1], [1, 1]]. An indefinite Q with no stabilising solution
+/// is still an error, and so are a non-symmetric Q and an R that is not
+/// positive definite.
+#[test]
+fn care_accepts_an_indefinite_q_with_a_stabilising_solution() {
+    let record = carex_record("2.5", 0.1);
+    let line = json!({"model": "care", "A": record["A"], "B": record["B"], "Q": record["Q"], "R": record["R"]});
+    let out = ok(line);
+    let (mut difference, mut reference) = (0.0, 0.0);
+    for i in 0..2 {
+        for j in 0..2 {
+            let x_ref = record["X_ref"][i][j].as_f64().unwrap();
+            difference += (out["X"][i][j].as_f64().unwrap() - x_ref).powi(2);
+            reference += x_ref * x_ref;
+        }
+    }
+    let relative = (difference / reference).sqrt();
+    assert!(relative <= 1e-10, "‖X − X_ref‖/‖X_ref‖ = {relative:e}: {out}");
+    assert!(out["residual"].as_f64().unwrap() < 1e-14, "{out}");
+
+    // Scalar X² − 2aX − q = 0 with a = 0, q = −1: no real solution, the
+    // Hamiltonian has eigenvalues ±i.
+    let e = fails(r#"{"model": "care", "A": [[0.0]], "B": [[1.0]], "Q": [[-1.0]], "R": [[1.0]], "id": "none"}"#);
+    assert!(e.contains("no stabilising solution"), "{e}");
+    let e = fails(
+        r#"{"model": "care", "A": [[0.0, 1.0], [0.0, 0.0]], "B": [[0.0], [1.0]], "Q": [[1.0, 0.5], [0.0, 1.0]], "R": [[1.0]]}"#,
+    );
+    assert!(e.contains("Q is not symmetric"), "{e}");
+    let e = fails(
+        r#"{"model": "care", "A": [[0.0, 1.0], [0.0, 0.0]], "B": [[0.0], [1.0]], "Q": [[1.0, 0.0], [0.0, 1.0]], "R": [[-1.0]]}"#,
+    );
+    assert!(e.contains("R is not symmetric positive definite"), "{e}");
+}

@@ -110,10 +110,8 @@ impl std::fmt::Display for FswEventKind {
             Self::NonFiniteCommand => write!(f, "non-finite command replaced by zero"),
             Self::ShootingNotConverged(r) => write!(
                 f,
-                "the J2-free target's shooting left an along-track drift of {:.3e} m per orbit after {} iterations (tolerance {:e} m)",
-                r.drift_m_per_orbit,
-                r.iterations,
-                super::guidance::natural::DRIFT_TOLERANCE_M
+                "the J2-free target's shooting left an along-track drift of {:.3e} m per orbit after {} iterations (tolerance {:e} m): the target drifts by that much",
+                r.drift_m_per_orbit, r.iterations, r.tolerance_m
             ),
         }
     }
@@ -328,5 +326,108 @@ impl FlightSoftware {
     /// The design's name, as in a scenario.
     pub fn design(&self) -> Design {
         self.controller.settings().design
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::astro::constants::{GM_EARTH, R_EARTH};
+    use crate::astro::elements::ClassicalElements;
+    use crate::astro::rotation::Quaternion;
+    use crate::env::gravity::EGM96_ZONALS;
+    use crate::gnc::control::{Design, SdreSettings, SdreWeights};
+    use crate::gnc::guidance::{AttitudeTarget, GuidanceConfig, J2FreeTarget, RelativeOrbit, TranslationTarget};
+    use crate::gnc::model::{ActuationModel, ChiefGravity, SdcOptions};
+    use nalgebra::{Matrix3, Vector3};
+
+    fn config(translation: TranslationTarget) -> FlightSoftwareConfig {
+        FlightSoftwareConfig {
+            constants: ModelConstants {
+                mu_m3_s2: GM_EARTH,
+                gravity: ChiefGravity::J2 { j2: EGM96_ZONALS[0], radius: R_EARTH },
+                mass_kg: 120.0,
+                inertia_kg_m2: Matrix3::from_diagonal(&Vector3::new(10.0, 12.0, 8.0)),
+            },
+            actuation: ActuationModel::ideal_wrench(),
+            guidance: GuidanceConfig { translation, attitude: AttitudeTarget::HillAligned },
+            sdc: SdcOptions::default(),
+            controller: SdreSettings {
+                design: Design::Sdre,
+                weights: SdreWeights::for_wrench(
+                    0.1,
+                    1e-3,
+                    0.1f64.to_radians(),
+                    0.01f64.to_radians(),
+                    600.0,
+                    0.01,
+                    1e-3,
+                ),
+                update_every: 1,
+                delay: false,
+                scaling_time_s: 100.0,
+                controllability_tolerance: 1e-9,
+            },
+            period_s: 1.0,
+        }
+    }
+
+    /// The chief's orbit and the deputy (relative, ECI axes) on the Hill axes
+    /// at `rho` (at rest in the Hill frame), with the Hill frame's rate.
+    fn measurements(rho: Vector3<f64>) -> Vec<Measurement> {
+        let el = ClassicalElements { p: 7.078e6, e: 0.0, i: 1.7, raan: 0.5, argp: 0.0, nu: 0.3 };
+        let (r, v) = el.to_cartesian(GM_EARTH).unwrap();
+        let view = ChiefState {
+            mu: GM_EARTH,
+            position: r,
+            velocity: v,
+            gravity: config(TranslationTarget::HoldPoint(rho)).constants.gravity,
+        }
+        .view()
+        .unwrap();
+        let (dr, dv) = view.hill.relative_from_hill(&rho, &Vector3::zeros());
+        let bn = Quaternion::from_dcm(&view.hill.hill_from_eci);
+        vec![
+            Measurement::ChiefOrbit { position_eci: r, velocity_eci: v },
+            Measurement::RelativePosition { position_eci: dr },
+            Measurement::RelativeVelocity { velocity_eci: dv },
+            Measurement::Attitude { body_from_eci: bn },
+            Measurement::AngularRate { body: view.hill.angular_velocity_hill },
+        ]
+    }
+
+    /// A deputy on its hold point, Hill-aligned and turning with the Hill
+    /// frame, has a zero error state (to rounding) and gets the feed-forward
+    /// alone; a missing measurement is a navigation error naming it.
+    #[test]
+    fn on_target_the_error_is_zero() {
+        let rho = Vector3::new(10.0, -100.0, 5.0);
+        let mut fsw = FlightSoftware::new(&config(TranslationTarget::HoldPoint(rho))).unwrap();
+        let command = fsw.tick(0.0, &measurements(rho)).unwrap().clone();
+        let x = fsw.error_state();
+        assert!(x.rows(0, 6).norm() < 1e-9 && x.rows(6, 6).norm() < 1e-12, "{x}");
+        let ff = fsw.controller().feedforward_input();
+        assert!((&command.inputs - ff).norm() <= 1e-6 * ff.norm(), "{} vs {ff}", command.inputs);
+        let mut partial = measurements(rho);
+        partial.remove(3);
+        let e = fsw.tick(1.0, &partial).unwrap_err();
+        assert!(matches!(e, FswError::Navigation { .. }) && e.to_string().contains("no attitude measurement"), "{e}");
+    }
+
+    /// A J2-free target whose shooting cannot reach its tolerance (here an
+    /// impossible 1e-30 m per orbit) is an event with the drift reached; the
+    /// flight software flies on with the best correction.
+    #[test]
+    fn a_shooting_that_does_not_converge_is_an_event() {
+        let orbit = RelativeOrbit { along_track_m: -100.0, ex_m: 20.0, ey_m: 0.0, ix_m: 0.0, iy_m: 20.0 };
+        let mut target = J2FreeTarget::new(orbit, EGM96_ZONALS[0], R_EARTH);
+        target.drift_tolerance_m = 1e-30;
+        let mut fsw = FlightSoftware::new(&config(TranslationTarget::J2Free(target))).unwrap();
+        fsw.tick(0.0, &measurements(Vector3::new(0.0, -100.0, 0.0))).unwrap();
+        assert_eq!(fsw.events().count("shooting_not_converged"), 1);
+        let event = &fsw.events().kept()[0];
+        assert!(event.what.to_string().contains("m per orbit after"), "{}", event.what);
+        fsw.tick(1.0, &measurements(Vector3::new(0.0, -100.0, 0.0))).unwrap();
+        assert_eq!(fsw.events().count("shooting_not_converged"), 1, "reported once");
     }
 }

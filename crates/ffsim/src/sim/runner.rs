@@ -221,6 +221,11 @@ impl Simulation {
         self.deputies.iter().find(|d| d.name == name).map(|d| &d.fsw)
     }
 
+    /// The truth's metrics of the controlled deputy `name`.
+    pub fn metrics(&self, name: &str) -> Option<&ControlMetrics> {
+        self.deputies.iter().find(|d| d.name == name).map(|d| &d.metrics)
+    }
+
     /// What the checks before the run found.
     pub fn preflight(&self) -> &Preflight {
         &self.preflight
@@ -350,10 +355,37 @@ pub fn run_with(
     scenario: &Scenario,
     options: &RunOptions,
     progress: &mut dyn FnMut(&Progress),
-    mut record: impl FnMut(&Snapshot) -> Result<(), SimError>,
+    record: impl FnMut(&Snapshot) -> Result<(), SimError>,
 ) -> Result<RunSummary, SimError> {
     let start = Instant::now();
-    let mut sim = Simulation::new(scenario)?;
+    let sim = Simulation::new(scenario)?;
+    sim.run(scenario, options, progress, record, start)
+}
+
+impl Simulation {
+    /// The loop from the start of `scenario` (this simulation was built from
+    /// it, and possibly given more force models) to its end or its stop;
+    /// `start` is when the run's wall clock started.
+    pub fn run(
+        mut self,
+        scenario: &Scenario,
+        options: &RunOptions,
+        progress: &mut dyn FnMut(&Progress),
+        mut record: impl FnMut(&Snapshot) -> Result<(), SimError>,
+        start: Instant,
+    ) -> Result<RunSummary, SimError> {
+        run_loop(&mut self, scenario, options, progress, &mut record, start)
+    }
+}
+
+fn run_loop(
+    sim: &mut Simulation,
+    scenario: &Scenario,
+    options: &RunOptions,
+    progress: &mut dyn FnMut(&Progress),
+    record: &mut impl FnMut(&Snapshot) -> Result<(), SimError>,
+    start: Instant,
+) -> Result<RunSummary, SimError> {
     let deadline = scenario.safety.max_wall_s.map(|s| start + Duration::from_secs_f64(s));
     sim.integrator.set_limits(Limits {
         max_steps: Some(scenario.safety.max_steps_per_output),
@@ -430,7 +462,7 @@ pub fn run_with(
             break;
         }
     }
-    Ok(summarise(scenario, &sim, &tracker, rows, stop, start.elapsed().as_secs_f64()))
+    Ok(summarise(scenario, sim, &tracker, rows, stop, start.elapsed().as_secs_f64()))
 }
 
 /// The summary of a run that ended with `stop` (none: completed).

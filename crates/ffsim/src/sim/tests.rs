@@ -1,41 +1,48 @@
 use super::*;
 use crate::astro::propagation::propagate_two_body;
 use crate::astro::rotation::Mrp;
-use crate::scenario::Scenario;
+use crate::scenario::schema::{
+    AttitudeReferenceKind, AttitudeSection, ChiefSection, DeputySection, GravityKind, GravitySection,
+    IntegratorSection, MethodKind, OrbitSection, ScenarioFile, SpacecraftSection,
+};
+use crate::scenario::{Scenario, ScenarioBuilder};
 use nalgebra::Vector3;
 
-fn scenario(extra_deputy: &str, integrator: &str) -> Scenario {
-    let text = format!(
-        r#"
-name = "unit"
-epoch_utc = "2026-03-20T12:00:00"
-duration_s = 5400.0
-output_interval_s = 600.0
-[gravity]
-model = "point_mass"
-{integrator}
-[chief.orbit]
-semi_major_axis_km = 7000.0
-eccentricity = 0.05
-inclination_deg = 51.6
-raan_deg = 20.0
-arg_perigee_deg = 30.0
-true_anomaly_deg = 40.0
-[chief.spacecraft]
-mass_kg = 100.0
-inertia_kg_m2 = [[10.0, 0.0, 0.0], [0.0, 12.0, 0.0], [0.0, 0.0, 14.0]]
-[[deputy]]
-name = "d1"
-position_hill_m = [10.0, 200.0, -30.0]
-velocity_hill_m_s = [0.01, -0.02, 0.03]
-[deputy.attitude]
-reference = "eci"
-mrp = [0.1, 0.2, -0.3]
-angular_velocity_deg_s = [0.5, -0.2, 1.0]
-{extra_deputy}
-"#
-    );
-    Scenario::from_toml(&text, "unit.toml").unwrap()
+/// The runner's test scenario: an eccentric chief (e = 0.05) and one deputy
+/// whose attitude is given against ECI, point-mass gravity, 1.5 h, edited by
+/// `edit` (the builder, validated like a file).
+fn scenario(edit: impl FnOnce(&mut ScenarioFile)) -> Scenario {
+    let orbit = OrbitSection {
+        eccentricity: Some(0.05),
+        raan_deg: 20.0,
+        arg_perigee_deg: 30.0,
+        true_anomaly_deg: 40.0,
+        ..OrbitSection::circular(7000.0, 51.6)
+    };
+    let mut deputy = DeputySection::at([10.0, 200.0, -30.0], [0.01, -0.02, 0.03]);
+    deputy.name = Some("d1".into());
+    deputy.attitude = AttitudeSection {
+        reference: AttitudeReferenceKind::Eci,
+        mrp: Some(vec![0.1, 0.2, -0.3]),
+        angular_velocity_deg_s: Some(vec![0.5, -0.2, 1.0]),
+    };
+    ScenarioBuilder::new(
+        "2026-03-20T12:00:00",
+        5400.0,
+        600.0,
+        ChiefSection::new(orbit, SpacecraftSection::new(100.0, [10.0, 12.0, 14.0])),
+    )
+    .name("unit")
+    .gravity(GravitySection { model: GravityKind::PointMass, degree: None })
+    .deputy(deputy)
+    .edit(edit)
+    .build()
+    .unwrap()
+}
+
+/// RK4 at `step_s`.
+fn rk4(f: &mut ScenarioFile, step_s: f64) {
+    f.integrator = IntegratorSection { method: MethodKind::Rk4, step_s: Some(step_s), ..Default::default() };
 }
 
 /// `run_to_directory` with no interrupt and no progress display.
@@ -45,7 +52,7 @@ fn write(s: &Scenario, dir: &std::path::Path) -> Result<RunSummary, SimError> {
 
 #[test]
 fn initial_state_reproduces_the_scenario() {
-    let s = scenario("", "");
+    let s = scenario(|_| {});
     let sim = Simulation::new(&s).unwrap();
     let snap = sim.snapshot().unwrap();
     let d = &snap.deputies[0];
@@ -64,7 +71,10 @@ fn initial_state_reproduces_the_scenario() {
 
 #[test]
 fn chief_matches_universal_variable_propagation() {
-    let s = scenario("", "[integrator]\nmethod = \"dp87\"\nrelative_tolerance = 1e-13\nabsolute_tolerance = 1e-12");
+    let s = scenario(|f| {
+        f.integrator.relative_tolerance = Some(1e-13);
+        f.integrator.absolute_tolerance = Some(1e-12);
+    });
     let mut rows = Vec::new();
     let summary = run(&s, |snap| {
         rows.push(snap.clone());
@@ -88,7 +98,7 @@ fn chief_matches_universal_variable_propagation() {
 
 #[test]
 fn same_scenario_same_output() {
-    let s = scenario("", "[integrator]\nmethod = \"rk4\"\nstep_s = 10.0");
+    let s = scenario(|f| rk4(f, 10.0));
     let collect = || {
         let mut rows = Vec::new();
         run(&s, |snap| {
@@ -106,11 +116,12 @@ fn numerical_failure_keeps_rows_and_reports_the_time() {
     // A second deputy placed at the Earth's centre (to rounding): its gravity is
     // singular, the adaptive step collapses and the run must stop, not hang.
     let r_chief = 7000e3 * (1.0 - 0.05 * 0.05) / (1.0 + 0.05 * 40f64.to_radians().cos());
-    let bad = format!(
-        "[[deputy]]\nname = \"doomed\"\nposition_hill_m = [{}, 0.0, 0.0]\nvelocity_hill_m_s = [0.0, 0.0, 0.0]",
-        -r_chief
-    );
-    let s = scenario(&bad, "[safety]\nmax_range_m = 1e8");
+    let s = scenario(|f| {
+        let mut doomed = DeputySection::at([-r_chief, 0.0, 0.0], [0.0; 3]);
+        doomed.name = Some("doomed".into());
+        f.deputies.push(doomed);
+        f.safety.max_range_m = Some(1e8);
+    });
     let dir = std::env::temp_dir().join(format!("ffsim-sim-failure-{}", std::process::id()));
     let summary = write(&s, &dir).unwrap();
     assert_eq!(summary.status, RunStatus::Failed);
@@ -127,7 +138,7 @@ fn numerical_failure_keeps_rows_and_reports_the_time() {
 
 #[test]
 fn writes_trajectory_and_summary() {
-    let s = scenario("", "[integrator]\nmethod = \"rk4\"\nstep_s = 10.0");
+    let s = scenario(|f| rk4(f, 10.0));
     let dir = std::env::temp_dir().join(format!("ffsim-sim-ok-{}", std::process::id()));
     let summary = write(&s, &dir).unwrap();
     assert_eq!(summary.status, RunStatus::Completed);
@@ -148,7 +159,7 @@ fn writes_trajectory_and_summary() {
 /// replaced, not followed; an unwritable folder fails before the run.
 #[test]
 fn outputs_are_written_safely() {
-    let s = scenario("", "[integrator]\nmethod = \"rk4\"\nstep_s = 10.0");
+    let s = scenario(|f| rk4(f, 10.0));
     let dir = std::env::temp_dir().join(format!("ffsim-sim-safe-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
@@ -178,4 +189,51 @@ fn outputs_are_written_safely() {
     std::fs::write(&blocker, "").unwrap();
     assert!(matches!(write(&s, &blocker.join("out")), Err(SimError::Io { .. })));
     std::fs::remove_file(&blocker).unwrap();
+}
+
+/// A force model's declared discontinuity is an integration boundary: no
+/// step straddles it (the Orekit `ForceModel` pattern). The model below
+/// switches on at 12.345 s and records the times it is evaluated at; with
+/// RK4 at 10 s, a step from 10 s to 20 s would evaluate at 15 s and 20 s
+/// without ever stopping at 12.345 s.
+#[test]
+fn a_force_models_switching_time_is_landed_on() {
+    use crate::env::{ForceModel, SpacecraftState};
+    use std::sync::{Arc, Mutex};
+
+    #[derive(Debug)]
+    struct Switched {
+        at: f64,
+        seen: Arc<Mutex<Vec<f64>>>,
+    }
+    impl ForceModel for Switched {
+        fn name(&self) -> &str {
+            "switched"
+        }
+        fn acceleration_eci(&self, state: &SpacecraftState) -> Vector3<f64> {
+            self.seen.lock().unwrap().push(state.time_s);
+            if state.time_s >= self.at {
+                Vector3::new(1e-6, 0.0, 0.0)
+            } else {
+                Vector3::zeros()
+            }
+        }
+        fn switching_times(&self, t0: f64, t1: f64, out: &mut Vec<f64>) {
+            if t0 < self.at && self.at <= t1 {
+                out.push(self.at);
+            }
+        }
+    }
+    let s = scenario(|f| rk4(f, 10.0));
+    let seen = Arc::new(Mutex::new(Vec::new()));
+    let mut sim = Simulation::new(&s).unwrap();
+    sim.dynamics_mut().add_force(Box::new(Switched { at: 12.345, seen: seen.clone() }));
+    let summary = sim.run(&s, &RunOptions::default(), &mut |_| {}, |_| Ok(()), std::time::Instant::now()).unwrap();
+    assert_eq!(summary.status, RunStatus::Completed);
+    let seen = seen.lock().unwrap();
+    assert!(seen.contains(&12.345), "the integration stopped at the switch");
+    // Every evaluation before the switch is of a step that ended at or
+    // before it: nothing between 12.345 and 20 except from steps after it.
+    let first_after = seen.iter().position(|t| *t > 12.345).unwrap();
+    assert!(seen[..first_after].iter().all(|t| *t <= 12.345), "{:?}", &seen[..first_after.min(20)]);
 }

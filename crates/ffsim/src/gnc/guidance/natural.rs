@@ -13,8 +13,18 @@
 //! frame, with its natural relative acceleration.
 //!
 //! The shooting's result is reported ([`ShootingReport`]): the drift per
-//! orbit it reached and whether that is within [`DRIFT_TOLERANCE_M`]; the
-//! flight software records a shooting that does not converge as an event.
+//! orbit it reached and whether that is within the target's tolerance
+//! ([`DRIFT_TOLERANCE_M`], 1 µm per orbit, by default; the sample mission's
+//! shooting reaches it in a few secant steps, down to the measure's rounding
+//! floor of about 3e-8 m per orbit); the flight software records a shooting
+//! that does not converge as an event, and the target then flies with the
+//! best correction found. The shooting's measure averages over the
+//! osculating Keplerian period at the start, which differs from the period
+//! of the relative motion's along-track oscillation (u̇ − ω̇: 0.25 % longer in
+//! the sample orbit), so a zero of that measure is not quite a zero of the
+//! secular drift: measured over the oscillation's own period, the sample
+//! mission's target drifts 3.7 mm per day along-track, against 1.9 m for the
+//! uncorrected start (`tests`) — far below what the controller holds to.
 //! Its propagations take [`SHOOTING_STEP_S`] steps, at most
 //! [`MAX_SHOOTING_STEPS_PER_ORBIT`] per orbit (so a very long period costs
 //! no more than a LEO one).
@@ -41,7 +51,7 @@ pub const STEP_S: f64 = 1.0;
 pub const SHOOTING_STEP_S: f64 = 5.0;
 /// At most this many shooting steps per orbit.
 pub const MAX_SHOOTING_STEPS_PER_ORBIT: usize = 4000;
-/// Along-track drift per orbit the shooting aims for, m.
+/// Along-track drift per orbit the shooting aims for by default, m.
 pub const DRIFT_TOLERANCE_M: f64 = 1e-6;
 /// Secant iterations of the shooting.
 const MAX_SHOOTING_ITERATIONS: usize = 20;
@@ -61,6 +71,9 @@ pub struct J2FreeTarget {
     /// The field: unnormalised J2 and its reference radius, m.
     pub j2: f64,
     pub radius_m: f64,
+    /// The mean along-track drift per orbit the shooting accepts, m
+    /// ([`DRIFT_TOLERANCE_M`] by [`J2FreeTarget::new`]).
+    pub drift_tolerance_m: f64,
 }
 
 /// What the shooting reached.
@@ -70,8 +83,10 @@ pub struct ShootingReport {
     pub iterations: usize,
     /// The mean along-track drift per orbit left, m.
     pub drift_m_per_orbit: f64,
-    /// Whether |drift| ≤ [`DRIFT_TOLERANCE_M`].
+    /// Whether |drift| ≤ the target's tolerance.
     pub converged: bool,
+    /// That tolerance, m per orbit.
+    pub tolerance_m: f64,
     /// The along-track velocity correction applied, m/s.
     pub correction_m_s: f64,
 }
@@ -88,7 +103,7 @@ impl J2FreeTarget {
     /// A target on `orbit` in the field two-body + J2 (`j2`, reference
     /// `radius_m`).
     pub fn new(orbit: RelativeOrbit, j2: f64, radius_m: f64) -> Self {
-        Self { orbit, j2, radius_m }
+        Self { orbit, j2, radius_m, drift_tolerance_m: DRIFT_TOLERANCE_M }
     }
 
     fn field(&self, mu: f64) -> ChiefState {
@@ -176,7 +191,8 @@ impl J2FreePropagator {
         let (mut x0, mut x1) = (0.0, 1e-4);
         let (mut f0, mut f1) = (drift(x0)?, drift(x1)?);
         let mut iterations = 0;
-        while iterations < MAX_SHOOTING_ITERATIONS && f1.abs() > DRIFT_TOLERANCE_M && f1 != f0 {
+        let tolerance = self.config.drift_tolerance_m;
+        while iterations < MAX_SHOOTING_ITERATIONS && f1.abs() > tolerance && f1 != f0 {
             let x2 = x1 - f1 * (x1 - x0) / (f1 - f0);
             (x0, f0) = (x1, f1);
             x1 = x2;
@@ -189,7 +205,8 @@ impl J2FreePropagator {
         let report = ShootingReport {
             iterations,
             drift_m_per_orbit: f1,
-            converged: f1.abs() <= DRIFT_TOLERANCE_M,
+            converged: f1.abs() <= tolerance,
+            tolerance_m: tolerance,
             correction_m_s: x1,
         };
         Ok((pair_with(x1), report))
@@ -276,33 +293,63 @@ mod tests {
         RelativeOrbit { along_track_m: -100.0, ex_m: 20.0, ey_m: 0.0, ix_m: 0.0, iy_m: 20.0 }
     }
 
-    /// The mean along-track position does not drift over a day in the J2
-    /// field, where the uncorrected (Keplerian-offset) start drifts by metres;
-    /// the target stays near the relative orbit it was built on.
+    /// The mean time the reference chief takes to sweep 2π in its plane in
+    /// the J2 field, over `orbits` revolutions (the period of the relative
+    /// motion's oscillations: 0.25 % longer than the osculating Keplerian
+    /// period of the sample orbit at its epoch).
+    fn swept_period(c: &ChiefState, field: &ChiefState, orbits: u32) -> f64 {
+        let mut pair = Pair { t: 0.0, chief: [c.position, c.velocity], deputy: [c.position, c.velocity] };
+        let (mut swept, mut previous) = (0.0, c.position);
+        let goal = 2.0 * std::f64::consts::PI * f64::from(orbits);
+        loop {
+            let next = propagate(field, pair, pair.t + 1.0, 1.0);
+            let r = next.chief[0];
+            let step = previous.cross(&r).norm().atan2(previous.dot(&r));
+            if swept + step >= goal {
+                return (pair.t + (goal - swept) / step) / f64::from(orbits);
+            }
+            (swept, previous, pair) = (swept + step, r, next);
+        }
+    }
+
+    /// The mean along-track position, averaged over the period of the
+    /// relative motion's along-track oscillation, stays within millimetres
+    /// over a day in the J2 field (observed 3.7 mm), where the uncorrected
+    /// (Keplerian-offset) start drifts by metres (1.9 m). That oscillation, 2a|δe| sin(u − arg δe), has
+    /// the frequency u̇ − ω̇: the chief's in-plane rate (measured: 2π over the
+    /// mean time to sweep 2π in the plane) less the apsidal rate at which J2
+    /// turns the relative eccentricity vector, ω̇ = ¾ n J2 (R/p)² (5cos²i − 1)
+    /// (Vallado eq. 9-41, D'Amico 2010 §2.3). Averaged over the osculating
+    /// Keplerian period instead, the 40 m oscillation aliases into an apparent
+    /// drift of 0.2 m per day.
     #[test]
     fn the_j2_free_target_does_not_drift() {
         let c = chief();
         let config = J2FreeTarget::new(orbit(), EGM96_ZONALS[0], R_EARTH);
+        let field = config.field(GM_EARTH);
+        let swept = swept_period(&c, &field, 15);
+        let (a, e, i) = (7.078e6f64, 0.001f64, 98.19f64.to_radians());
+        let n = (GM_EARTH / a.powi(3)).sqrt();
+        let p = a * (1.0 - e * e);
+        let apsidal = 0.75 * n * EGM96_ZONALS[0] * (R_EARTH / p).powi(2) * (5.0 * i.cos().powi(2) - 1.0);
+        let period = 2.0 * std::f64::consts::PI / (2.0 * std::f64::consts::PI / swept - apsidal);
         let mut target = J2FreePropagator::new(config);
-        let period = 2.0 * std::f64::consts::PI * (7.078e6f64.powi(3) / GM_EARTH).sqrt();
+        let n = 400;
         let mut mean_y = |from: f64| {
-            let n = 200;
             (0..n).map(|k| target.evaluate(from + period * k as f64 / n as f64, &c).unwrap().position.y).sum::<f64>()
                 / n as f64
         };
         let first = mean_y(0.0);
         let day_later = mean_y(86_400.0);
-        assert!((day_later - first).abs() < 0.5, "mean along-track {first} m → {day_later} m");
-        assert!((first + 100.0).abs() < 5.0, "{first}");
+        assert!((day_later - first).abs() < 0.005, "mean along-track {first} m → {day_later} m");
+        assert!((first + 100.0).abs() < 1.0, "{first}");
         // The uncorrected start (the Keplerian offsets, δa = 0 osculating)
-        // drifts several times more.
-        let field = config.field(GM_EARTH);
+        // drifts by metres.
         let initial = orbit().evaluate(&c).unwrap();
         let frame = c.hill_frame().unwrap();
         let (dr, dv) = frame.relative_from_hill(&initial.position, &initial.velocity);
         let start = Pair { t: 0.0, chief: [c.position, c.velocity], deputy: [c.position + dr, c.velocity + dv] };
         let mean_uncorrected = |from: f64| {
-            let n = 200;
             let mut pair = propagate(&field, start, from, STEP_S);
             let mut sum = 0.0;
             for k in 0..n {
@@ -312,8 +359,8 @@ mod tests {
             sum / n as f64
         };
         let uncorrected = mean_uncorrected(86_400.0) - mean_uncorrected(0.0);
-        eprintln!("along-track drift over a day: corrected {:.3} m, uncorrected {uncorrected:.3} m", day_later - first);
-        assert!(uncorrected.abs() > 5.0 * (day_later - first).abs(), "uncorrected drift {uncorrected} m");
+        eprintln!("along-track drift over a day: corrected {:.4} m, uncorrected {uncorrected:.3} m", day_later - first);
+        assert!(uncorrected.abs() > 1.5 && uncorrected.abs() < 2.3, "uncorrected drift {uncorrected} m");
     }
 
     /// ρ̇_T and ρ̈_T are the time derivatives of ρ_T and ρ̇_T (fourth-order
