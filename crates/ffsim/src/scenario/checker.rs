@@ -4,6 +4,7 @@
 //! expected.
 
 use super::ScenarioError;
+use crate::dynamics::rigid_body::validate_inertia;
 use nalgebra::{Matrix3, Vector3};
 
 /// Checks one file, remembering its name for the messages.
@@ -75,6 +76,14 @@ impl Checker<'_> {
             m.set_row(i, &self.vector(&format!("{key}[{i}]"), row)?.transpose());
         }
         Ok(m)
+    }
+
+    /// A physical inertia matrix (symmetric, positive definite, the
+    /// principal moments' triangle inequality), kg·m².
+    pub(super) fn inertia(&self, key: &str, rows: &[Vec<f64>]) -> Result<Matrix3<f64>, ScenarioError> {
+        let inertia = self.matrix(key, rows)?;
+        validate_inertia(&inertia).map_err(|e| self.error(key, format!("got {rows:?}: {e}")))?;
+        Ok(inertia)
     }
 
     pub(super) fn name(&self, key: &str, value: &str) -> Result<String, ScenarioError> {

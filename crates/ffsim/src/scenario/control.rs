@@ -348,7 +348,7 @@ fn model_constants(
         gravity,
         mass_kg: c.positive(&k("mass_kg"), m.mass_kg.unwrap_or(defaults.spacecraft.mass_kg), "a mass in kg")?,
         inertia_kg_m2: match &m.inertia_kg_m2 {
-            Some(rows) => super::validate::inertia(c, &k("inertia_kg_m2"), rows)?,
+            Some(rows) => c.inertia(&k("inertia_kg_m2"), rows)?,
             None => defaults.spacecraft.inertia_kg_m2,
         },
     })

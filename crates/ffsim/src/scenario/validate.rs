@@ -15,7 +15,6 @@ use crate::astro::elements::ClassicalElements;
 use crate::astro::rotation::Mrp;
 use crate::astro::time::parse_utc;
 use crate::dynamics::integrator::{Method, Tolerances};
-use crate::dynamics::rigid_body::validate_inertia;
 use crate::env::gravity::MAX_ZONAL_DEGREE;
 use crate::gnc::model::ActuationModel;
 
@@ -341,15 +340,8 @@ fn orbit(c: &Checker, o: &OrbitSection) -> Result<ClassicalElements, ScenarioErr
 
 fn spacecraft(c: &Checker, key: &str, s: &SpacecraftSection) -> Result<Spacecraft, ScenarioError> {
     let mass_kg = c.positive(&format!("{key}.mass_kg"), s.mass_kg, "a positive mass in kg")?;
-    let inertia_kg_m2 = inertia(c, &format!("{key}.inertia_kg_m2"), &s.inertia_kg_m2)?;
+    let inertia_kg_m2 = c.inertia(&format!("{key}.inertia_kg_m2"), &s.inertia_kg_m2)?;
     Ok(Spacecraft { mass_kg, inertia_kg_m2 })
-}
-
-/// A checked inertia matrix (also used by `[deputy.control.model]`).
-pub(super) fn inertia(c: &Checker, key: &str, rows: &[Vec<f64>]) -> Result<nalgebra::Matrix3<f64>, ScenarioError> {
-    let inertia = c.matrix(key, rows)?;
-    validate_inertia(&inertia).map_err(|e| c.error(key, format!("got {rows:?}: {e}")))?;
-    Ok(inertia)
 }
 
 fn attitude(c: &Checker, key: &str, s: &AttitudeSection) -> Result<InitialAttitude, ScenarioError> {

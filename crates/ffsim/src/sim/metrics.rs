@@ -4,7 +4,10 @@
 //! At every tick the deputy's **true** state is compared with its target
 //! evaluated at the **true** chief: a guidance of the metrics' own, built
 //! from the flight software's guidance configuration and constants but fed
-//! the truth, gives ρ_T and the target frame T; then
+//! the truth, gives ρ_T and the target frame T (their values depend on the
+//! chief's state, not on the field it is assumed to move in, which enters
+//! only the rates: the chief is viewed as two-body here, the cheaper frame);
+//! then
 //!
 //! ```text
 //! e_p = [HN](r_d − r_c) − ρ_T,    attitude error = 4·atan|σ([BN][NH][HT])|
@@ -25,7 +28,7 @@
 use crate::astro::rotation::{Dcm, Mrp};
 use crate::dynamics::formation::SpacecraftTruth;
 use crate::gnc::guidance::{Guidance, GuidanceConfig, GuidanceError};
-use crate::gnc::model::chief::ChiefState;
+use crate::gnc::model::chief::{ChiefGravity, ChiefState};
 use crate::gnc::ModelConstants;
 use crate::scenario::MetricsSettings;
 use nalgebra::Vector3;
@@ -122,9 +125,15 @@ impl ControlMetrics {
         chief: &SpacecraftTruth,
         deputy: &SpacecraftTruth,
     ) -> Result<TickErrors, MetricsError> {
-        let c = self.constants.clone();
-        let chief_state =
-            ChiefState { mu: c.mu_m3_s2, position: chief.position, velocity: chief.velocity, gravity: c.gravity };
+        // The target's position and frame depend on the chief's state, not on
+        // the field it is assumed to move in (that enters only the rates,
+        // which the metrics do not use): the cheaper two-body view serves.
+        let chief_state = ChiefState {
+            mu: self.constants.mu_m3_s2,
+            position: chief.position,
+            velocity: chief.velocity,
+            gravity: ChiefGravity::Keplerian,
+        };
         let view = chief_state.view().ok_or(MetricsError::DegenerateChief { time_s: t })?;
         let target = self.guidance.evaluate(t, &view).map_err(|source| MetricsError::Guidance { time_s: t, source })?;
         let rho = view.hill.hill_from_eci.apply(&deputy.position);
@@ -248,7 +257,6 @@ pub struct MetricsSummary {
 mod tests {
     use super::*;
     use crate::gnc::guidance::{AttitudeTarget, TranslationTarget};
-    use crate::gnc::model::ChiefGravity;
     use nalgebra::Matrix3;
 
     fn metrics(settling_time_s: f64) -> ControlMetrics {

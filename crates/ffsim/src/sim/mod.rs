@@ -12,11 +12,14 @@
 //! - [`safety`]: divergence limits and keep-out during the run;
 //! - [`metrics`]: control metrics from the truth;
 //! - [`snapshot`], [`trajectory`], [`summary`], [`output`]: what is recorded
-//!   and how it is written.
+//!   and how it is written (the summary built by `report`).
 
 pub mod metrics;
 pub mod output;
 pub mod preflight;
+mod ranges;
+mod report;
+mod run;
 mod runner;
 pub mod safety;
 pub mod setup;
@@ -27,7 +30,8 @@ pub mod trajectory;
 
 pub use output::run_to_directory;
 pub use preflight::{preflight, Preflight};
-pub use runner::{run, run_with, Progress, RunOptions, Simulation};
+pub use run::{run, run_with};
+pub use runner::{Progress, RunOptions, Simulation};
 pub use summary::{RunStatus, RunSummary};
 pub use timeline::output_times;
 

@@ -11,7 +11,8 @@
 //! followed — with `create_new`, which refuses to open through a link
 //! planted in between.
 
-use super::runner::{run_with, Progress, RunOptions};
+use super::run::run_with;
+use super::runner::{Progress, RunOptions};
 use super::summary::{Assumptions, IntegratorSummary, RunStatus, RunSummary};
 use super::trajectory::TrajectoryWriter;
 use super::SimError;

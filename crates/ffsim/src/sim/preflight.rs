@@ -15,9 +15,10 @@
 //!   unstable (the spectral radius of Φ − ΓK at least 1). The limits were
 //!   measured on the sample mission's loop: `docs/validation.md`.
 //! - **Keep-out of the targets.** Each target path is sampled over the run
-//!   (at the ticks, at most [`KEEP_OUT_SAMPLES`] evenly spaced samples, and
-//!   at the guidance events) about a two-body propagation of the initial
-//!   chief (the flight software's μ): a target within
+//!   (at most one sample per tick and [`KEEP_OUT_SAMPLES_PER_ORBIT`] per
+//!   orbit, evenly spaced, and at the guidance events; a J2-free target
+//!   propagated in steps of [`KEEP_OUT_STEP_S`]) about a two-body
+//!   propagation of the initial chief (the flight software's μ): a target within
 //!   `safety.keep_out_radius_m` of the chief, or of another deputy's target,
 //!   is refused with its time and range — a relative orbit whose along-track
 //!   excursion reaches the chief is a common mistake. The propagation leaves
@@ -40,8 +41,12 @@ pub const WARN_FRACTION: f64 = 0.25;
 /// Above this fraction of π/P (|λ|P > 2) the run is refused unless
 /// `allow_fast_loop`, as it is when the sampled loop is unstable.
 pub const REFUSE_FRACTION: f64 = 2.0 / std::f64::consts::PI;
-/// At most this many samples of a target path.
-pub const KEEP_OUT_SAMPLES: usize = 20_000;
+/// At most this many samples of a target path per orbit of the chief (and
+/// not more than one per tick).
+pub const KEEP_OUT_SAMPLES_PER_ORBIT: f64 = 500.0;
+/// The J2-free targets' propagation step for the keep-out check, s (RK4 at
+/// 10 s keeps a LEO relative orbit to micrometres over a day).
+pub const KEEP_OUT_STEP_S: f64 = 10.0;
 
 /// One deputy's loop against its control period.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -184,9 +189,15 @@ fn keep_out(
     if controlled.is_empty() || radius <= 0.0 {
         return Ok(());
     }
+    for g in &mut guidance {
+        g.set_propagation_step(KEEP_OUT_STEP_S);
+    }
     let duration = scenario.duration_s;
-    let ticks = (duration / scenario.control_period_s).ceil() as usize;
-    let samples = ticks.clamp(1, KEEP_OUT_SAMPLES);
+    let ticks = (duration / scenario.control_period_s).ceil();
+    let a = scenario.chief.elements.p / (1.0 - scenario.chief.elements.e.powi(2));
+    let mu = controlled.first().map_or(crate::astro::constants::GM_EARTH, |(_, _, c)| c.constants.mu_m3_s2);
+    let orbits = duration / (2.0 * std::f64::consts::PI * (a.powi(3) / mu).sqrt());
+    let samples = ticks.min((orbits * KEEP_OUT_SAMPLES_PER_ORBIT).ceil()).clamp(1.0, 1e7) as usize;
     let step = duration / samples as f64;
     let mut times: Vec<f64> = (0..=samples).map(|k| (k as f64 * step).min(duration)).collect();
     for (_, _, c) in &controlled {

@@ -20,20 +20,16 @@
 
 use super::metrics::ControlMetrics;
 use super::preflight::{preflight, LoopCheck, Preflight};
+use super::ranges::RangeTracker;
 use super::safety::{Divergence, KeepOutViolation, SafetyMonitor};
 use super::setup::build;
 use super::snapshot::Snapshot;
-use super::summary::{
-    Assumptions, ControlSummary, DeputySummary, EventSummary, IntegratorSummary, LoopSummary, RunStatus, RunSummary,
-    StopSummary, WallTime,
-};
+use super::summary::{EventSummary, IntegratorSummary};
 use super::timeline::Timeline;
 use super::{SimError, StopReason};
 use crate::actuators::{Actuators, IdealActuators, Schedule};
-use crate::astro::time::format_utc;
 use crate::dynamics::formation::{FormationDynamics, SpacecraftTruth};
-use crate::dynamics::integrator::{IntegrationError, Integrator, Limits, Method, OdeSystem, Tolerances};
-use crate::env::ForceModel;
+use crate::dynamics::integrator::{IntegrationError, Integrator, Limits, OdeSystem};
 use crate::event_log::{Event, EventLog};
 use crate::gnc::guidance::GuidanceEventKind;
 use crate::gnc::{FlightSoftware, Measurement};
@@ -65,7 +61,7 @@ pub struct Progress {
 
 /// A run-level event.
 #[derive(Debug, Clone, PartialEq)]
-enum RunEvent {
+pub(super) enum RunEvent {
     KeepOut(KeepOutViolation),
     Guidance { time_s: f64, deputy: String, what: GuidanceEventKind },
 }
@@ -80,7 +76,7 @@ impl Event for RunEvent {
 }
 
 impl RunEvent {
-    fn summary(&self) -> EventSummary {
+    pub(super) fn summary(&self) -> EventSummary {
         match self {
             Self::KeepOut(v) => EventSummary {
                 time_s: v.time_s,
@@ -96,43 +92,43 @@ impl RunEvent {
 
 /// A controlled deputy in the loop.
 #[derive(Debug)]
-struct Controlled {
+pub(super) struct Controlled {
     /// Its index in the formation state (chief = 0).
-    index: usize,
-    name: String,
-    fsw: FlightSoftware,
-    sensors: Box<dyn Sensors>,
-    actuators: Box<dyn Actuators>,
-    metrics: ControlMetrics,
-    fail_on_gain_failure: bool,
-    measurements: Vec<Measurement>,
-    schedule: Schedule,
+    pub(super) index: usize,
+    pub(super) name: String,
+    pub(super) fsw: FlightSoftware,
+    pub(super) sensors: Box<dyn Sensors>,
+    pub(super) actuators: Box<dyn Actuators>,
+    pub(super) metrics: ControlMetrics,
+    pub(super) fail_on_gain_failure: bool,
+    pub(super) measurements: Vec<Measurement>,
+    pub(super) schedule: Schedule,
     /// The segment of `schedule` being applied.
-    segment: usize,
+    pub(super) segment: usize,
     /// The wrench applied now (for the metrics), body axes.
-    force: Vector3<f64>,
-    torque: Vector3<f64>,
-    check: Option<LoopCheck>,
+    pub(super) force: Vector3<f64>,
+    pub(super) torque: Vector3<f64>,
+    pub(super) check: Option<LoopCheck>,
 }
 
 /// A formation being propagated.
 #[derive(Debug)]
 pub struct Simulation {
-    dynamics: FormationDynamics,
-    integrator: Integrator,
-    t: f64,
-    y: Vec<f64>,
-    deputies: Vec<Controlled>,
-    timeline: Timeline,
-    safety: SafetyMonitor,
-    events: EventLog<RunEvent>,
+    pub(super) dynamics: FormationDynamics,
+    pub(super) integrator: Integrator,
+    pub(super) t: f64,
+    pub(super) y: Vec<f64>,
+    pub(super) deputies: Vec<Controlled>,
+    pub(super) timeline: Timeline,
+    pub(super) safety: SafetyMonitor,
+    pub(super) events: EventLog<RunEvent>,
     /// Every deputy's guidance events in time order, and the next one.
-    guidance_events: Vec<(f64, String, GuidanceEventKind)>,
-    next_guidance: usize,
-    preflight: Preflight,
-    truths: Vec<SpacecraftTruth>,
-    switches: Vec<f64>,
-    truth_s: f64,
+    pub(super) guidance_events: Vec<(f64, String, GuidanceEventKind)>,
+    pub(super) next_guidance: usize,
+    pub(super) preflight: Preflight,
+    pub(super) truths: Vec<SpacecraftTruth>,
+    pub(super) switches: Vec<f64>,
+    pub(super) truth_s: f64,
 }
 
 impl Simulation {
@@ -331,7 +327,7 @@ impl Simulation {
         }
     }
 
-    fn integrator_summary(&self, method: String) -> IntegratorSummary {
+    pub(super) fn integrator_summary(&self, method: String) -> IntegratorSummary {
         let s = self.integrator.statistics();
         IntegratorSummary {
             method,
@@ -342,50 +338,24 @@ impl Simulation {
     }
 }
 
-/// Run a scenario, handing every output snapshot to `record` as it is made.
-/// A numerical failure or a limit ends the run with its status and cause in
-/// the summary; only a failure of set-up or of `record` itself is an `Err`.
-pub fn run(scenario: &Scenario, record: impl FnMut(&Snapshot) -> Result<(), SimError>) -> Result<RunSummary, SimError> {
-    run_with(scenario, &RunOptions::default(), &mut |_| {}, record)
+/// How a loop ended: its rows, ranges and stop (none: completed).
+#[derive(Debug)]
+pub(super) struct Outcome {
+    pub(super) tracker: RangeTracker,
+    pub(super) rows: usize,
+    pub(super) stop: Option<StopReason>,
 }
 
-/// [`run`] with an interrupt flag and a progress callback (called at every
-/// output row).
-pub fn run_with(
-    scenario: &Scenario,
-    options: &RunOptions,
-    progress: &mut dyn FnMut(&Progress),
-    record: impl FnMut(&Snapshot) -> Result<(), SimError>,
-) -> Result<RunSummary, SimError> {
-    let start = Instant::now();
-    let sim = Simulation::new(scenario)?;
-    sim.run(scenario, options, progress, record, start)
-}
-
-impl Simulation {
-    /// The loop from the start of `scenario` (this simulation was built from
-    /// it, and possibly given more force models) to its end or its stop;
-    /// `start` is when the run's wall clock started.
-    pub fn run(
-        mut self,
-        scenario: &Scenario,
-        options: &RunOptions,
-        progress: &mut dyn FnMut(&Progress),
-        mut record: impl FnMut(&Snapshot) -> Result<(), SimError>,
-        start: Instant,
-    ) -> Result<RunSummary, SimError> {
-        run_loop(&mut self, scenario, options, progress, &mut record, start)
-    }
-}
-
-fn run_loop(
+/// The loop (module documentation) from the simulation's current state to
+/// the end of `scenario` or its stop.
+pub(super) fn run_loop(
     sim: &mut Simulation,
     scenario: &Scenario,
     options: &RunOptions,
     progress: &mut dyn FnMut(&Progress),
     record: &mut impl FnMut(&Snapshot) -> Result<(), SimError>,
     start: Instant,
-) -> Result<RunSummary, SimError> {
+) -> Result<Outcome, SimError> {
     let deadline = scenario.safety.max_wall_s.map(|s| start + Duration::from_secs_f64(s));
     sim.integrator.set_limits(Limits {
         max_steps: Some(scenario.safety.max_steps_per_output),
@@ -462,186 +432,5 @@ fn run_loop(
             break;
         }
     }
-    Ok(summarise(scenario, sim, &tracker, rows, stop, start.elapsed().as_secs_f64()))
-}
-
-/// The summary of a run that ended with `stop` (none: completed).
-fn summarise(
-    scenario: &Scenario,
-    sim: &Simulation,
-    tracker: &RangeTracker,
-    rows: usize,
-    stop: Option<StopReason>,
-    wall_s: f64,
-) -> RunSummary {
-    let status = match &stop {
-        None => RunStatus::Completed,
-        Some(StopReason::Interrupted { .. }) => RunStatus::Interrupted,
-        Some(StopReason::Timeout { .. }) => RunStatus::Timeout,
-        Some(_) => RunStatus::Failed,
-    };
-    let mut warnings = sim.preflight.warnings.clone();
-    let knowledge: Vec<&'static str> = sim.deputies.iter().map(|d| d.sensors.knowledge()).collect();
-    let actuation: Vec<&'static str> = sim.deputies.iter().map(|d| d.actuators.actuation()).collect();
-    let describe = |all: &[&'static str], none: &str| match all.first() {
-        None => none.to_string(),
-        Some(first) if all.iter().all(|k| k == first) => first.to_string(),
-        Some(_) => format!("mixed ({})", all.join(", ")),
-    };
-    let mut deputies: Vec<DeputySummary> = Vec::new();
-    for (i, deputy) in scenario.deputies.iter().enumerate() {
-        let control = sim.deputies.iter().find(|d| d.index == i + 1).map(|d| {
-            if d.fsw.never_had_a_gain() {
-                warnings.push(format!(
-                    "{}: every gain update failed ({} of {}): the deputy flew on feed-forward alone (see its events; set fail_on_gain_failure = true to make this a failure)",
-                    d.name,
-                    d.fsw.controller().failures(),
-                    d.fsw.controller().update_times().count()
-                ));
-            }
-            control_summary(d)
-        });
-        let mut summary = tracker.deputy(i, deputy.name.clone(), control);
-        summary.min_range_m = summary.min_range_m.min(sim.safety.min_range(0, i + 1));
-        deputies.push(summary);
-    }
-    if sim.events.count("keep_out") > 0 {
-        warnings.push(format!(
-            "{} keep-out violation(s): spacecraft came within safety.keep_out_radius_m = {} m of each other (see events)",
-            sim.events.count("keep_out"),
-            scenario.safety.keep_out_radius_m
-        ));
-    }
-    let last = tracker.last.as_ref();
-    RunSummary {
-        scenario: scenario.name.clone(),
-        source: scenario.source.clone(),
-        status,
-        error: stop.as_ref().map(|s| s.to_string()),
-        stop: stop.as_ref().map(|s| StopSummary { kind: s.kind(), time_s: sim.t }),
-        assumptions: Assumptions {
-            knowledge: describe(&knowledge, "none (no controlled deputy)"),
-            actuation: describe(&actuation, "none (no controlled deputy)"),
-            truth_forces: vec![super::setup::gravity_model(scenario.gravity).name().to_string()],
-        },
-        warnings,
-        epoch_utc: format_utc(&scenario.epoch),
-        duration_s: scenario.duration_s,
-        simulated_s: sim.t,
-        output_rows: rows,
-        spacecraft: sim.dynamics.spacecraft_count(),
-        integrator: sim.integrator_summary(describe_method(&scenario.integrator)),
-        wall_time_s: wall_s,
-        wall_time_truth_s: sim.truth_s,
-        min_separation_m: sim.safety.min_separation(),
-        events: sim.events.kept().iter().map(RunEvent::summary).collect(),
-        event_counts: sim.events.counts().clone(),
-        events_total: sim.events.total(),
-        chief_final_position_eci_m: last.map_or([f64::NAN; 3], |s| s.chief_position_eci.into()),
-        chief_final_velocity_eci_m_s: last.map_or([f64::NAN; 3], |s| s.chief_velocity_eci.into()),
-        deputies,
-    }
-}
-
-fn control_summary(d: &Controlled) -> ControlSummary {
-    let c = d.fsw.controller();
-    let times = c.update_times();
-    let log = d.fsw.events();
-    ControlSummary {
-        design: d.fsw.design().name(),
-        order: c.model().order(),
-        inputs: c.model().inputs(),
-        knowledge: d.sensors.knowledge(),
-        actuation: d.actuators.actuation(),
-        errors_from: "truth",
-        metrics: d.metrics.summary(),
-        sdre_updates: times.count(),
-        sdre_update_us_median: times.quantile_us(0.5),
-        sdre_update_us_p99: times.quantile_us(0.99),
-        sdre_update_us_max: if times.count() > 0 { times.max_us() } else { f64::NAN },
-        gain_update_failures: c.failures(),
-        loop_rates: d.check.and_then(|check| {
-            let r = check.rates?;
-            Some(LoopSummary {
-                fastest_rad_s: r.fastest,
-                attitude_rad_s: r.attitude,
-                translation_rad_s: r.translation,
-                fraction_of_nyquist: check.fraction_of_nyquist()?,
-                sampled_radius: r.sampled_radius,
-            })
-        }),
-        wall_time_s: WallTime {
-            flight_software: d.fsw.wall_time_s(),
-            sdc_build: c.build_time_s(),
-            care: times.total_s(),
-        },
-        events: log
-            .kept()
-            .iter()
-            .map(|e| EventSummary { time_s: e.time_s, kind: e.kind(), detail: e.what.to_string() })
-            .collect(),
-        event_counts: log.counts().clone(),
-        events_total: log.total(),
-    }
-}
-
-/// The method as a scenario would name it, with its settings.
-fn describe_method(method: &Method) -> String {
-    let adaptive = |name: &str, t: &Tolerances| {
-        let mut text = format!("{name} (relative_tolerance {:e}, absolute_tolerance {:e}", t.relative, t.absolute);
-        if let Some(h) = t.initial_step {
-            text.push_str(&format!(", initial_step_s {h}"));
-        }
-        if let Some(h) = t.max_step {
-            text.push_str(&format!(", max_step_s {h}"));
-        }
-        text + ")"
-    };
-    match method {
-        Method::Rk4 { step } => format!("rk4 (step_s {step})"),
-        Method::DormandPrince54(t) => adaptive("dp54", t),
-        Method::PrinceDormand87(t) => adaptive("dp87", t),
-    }
-}
-
-/// Range statistics over the recorded rows.
-#[derive(Debug, Default)]
-struct RangeTracker {
-    first: Option<Snapshot>,
-    last: Option<Snapshot>,
-    min: Vec<f64>,
-    max: Vec<f64>,
-}
-
-impl RangeTracker {
-    /// Takes the row over (it is kept as the last one): no copy per row.
-    fn update(&mut self, snapshot: Snapshot) {
-        let ranges = snapshot.deputies.iter().map(|d| d.position_hill.norm());
-        if self.first.is_none() {
-            self.first = Some(snapshot.clone());
-            self.min = ranges.clone().collect();
-            self.max = ranges.collect();
-        } else {
-            for (i, r) in ranges.enumerate() {
-                self.min[i] = self.min[i].min(r);
-                self.max[i] = self.max[i].max(r);
-            }
-        }
-        self.last = Some(snapshot);
-    }
-
-    fn deputy(&self, index: usize, name: String, control: Option<ControlSummary>) -> DeputySummary {
-        let pick = |s: &Option<Snapshot>| s.as_ref().map(|s| s.deputies[index]);
-        let (first, last) = (pick(&self.first), pick(&self.last));
-        DeputySummary {
-            name,
-            initial_range_m: first.map_or(f64::NAN, |d| d.position_hill.norm()),
-            final_range_m: last.map_or(f64::NAN, |d| d.position_hill.norm()),
-            min_range_m: self.min.get(index).copied().unwrap_or(f64::NAN),
-            max_range_m: self.max.get(index).copied().unwrap_or(f64::NAN),
-            final_position_hill_m: last.map_or([f64::NAN; 3], |d| d.position_hill.into()),
-            final_velocity_hill_m_s: last.map_or([f64::NAN; 3], |d| d.velocity_hill.into()),
-            control,
-        }
-    }
+    Ok(Outcome { tracker, rows, stop })
 }

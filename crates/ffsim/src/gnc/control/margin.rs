@@ -8,8 +8,9 @@
 //! σ_min(F̃)/σ_max(F̃) of the scaled block: 0 for fewer than six inputs or a
 //! layout that does not span force and torque.
 //!
-//! For N inputs the singular values of F̃ are those of the 6 × 6 triangle R
-//! of the Householder QR of F̃ᵀ (N × 6; Golub & Van Loan, *Matrix
+//! For N = 6 they are the static 6 × 6 SVD's of F̃ itself; for more inputs
+//! the singular values of F̃ are those of the 6 × 6 triangle R of the
+//! Householder QR of F̃ᵀ (N × 6; Golub & Van Loan, *Matrix
 //! Computations*, 4th ed., alg. 5.2.1), whose SVD is a static 6 × 6 one; the
 //! Gram matrix F̃F̃ᵀ would square the condition number and lose a margin of
 //! 1e-9 below rounding. A preallocated workspace: nothing is allocated per
@@ -38,16 +39,20 @@ impl MarginWorkspace {
         if inputs < 6 {
             return 0.0;
         }
-        let f = &mut self.transposed;
-        for j in 0..inputs {
-            for i in 0..3 {
-                f[(j, i)] = b[(EV + i, j)];
-                f[(j, 3 + i)] = b[(DW + i, j)];
+        let s = if inputs == 6 {
+            // Square: the block itself (its SVD is static and allocation-free).
+            Matrix6::from_fn(|i, j| b[(if i < 3 { EV + i } else { DW + i - 3 }, j)]).singular_values()
+        } else {
+            let f = &mut self.transposed;
+            for j in 0..inputs {
+                for i in 0..3 {
+                    f[(j, i)] = b[(EV + i, j)];
+                    f[(j, 3 + i)] = b[(DW + i, j)];
+                }
             }
-        }
-        householder_triangle(f);
-        let r = Matrix6::from_fn(|i, j| if i <= j { f[(i, j)] } else { 0.0 });
-        let s = r.singular_values();
+            householder_triangle(f);
+            Matrix6::from_fn(|i, j| if i <= j { f[(i, j)] } else { 0.0 }).singular_values()
+        };
         let (min, max) = (s.min(), s.max());
         if max.is_nan() || min.is_nan() {
             f64::NAN

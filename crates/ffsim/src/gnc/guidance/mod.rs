@@ -182,6 +182,18 @@ impl Translation {
         }
     }
 
+    /// The J2-free parts' propagation step (see [`Guidance::set_propagation_step`]).
+    fn set_step(&mut self, step_s: f64) {
+        match self {
+            Self::J2Free(p) => p.set_step(step_s),
+            Self::Transfer { from, to, .. } => {
+                from.set_step(step_s);
+                to.set_step(step_s);
+            }
+            _ => {}
+        }
+    }
+
     /// The shooting reports of the J2-free parts started so far.
     fn shootings(&self, out: &mut Vec<ShootingReport>) {
         match self {
@@ -219,6 +231,13 @@ impl Guidance {
     /// target path needs no attitude).
     pub fn translation(&mut self, t: f64, chief: &ChiefState) -> Result<RelativeState, GuidanceError> {
         self.translation.evaluate(t, chief)
+    }
+
+    /// Propagate the J2-free targets from now on in RK4 steps of at most
+    /// `step_s` (coarser than the flight software's 1 s: for a check that
+    /// samples the path, e.g. the keep-out check before a run).
+    pub fn set_propagation_step(&mut self, step_s: f64) {
+        self.translation.set_step(step_s);
     }
 
     /// The results of the J2-free targets' shootings made so far.

@@ -97,6 +97,8 @@ pub struct J2FreePropagator {
     config: J2FreeTarget,
     pair: Option<Pair>,
     report: Option<ShootingReport>,
+    /// Largest RK4 step, s ([`STEP_S`] unless coarsened for a check).
+    step_s: f64,
 }
 
 impl J2FreeTarget {
@@ -119,7 +121,16 @@ impl J2FreeTarget {
 impl J2FreePropagator {
     /// Not started: the first evaluation starts it.
     pub fn new(config: J2FreeTarget) -> Self {
-        Self { config, pair: None, report: None }
+        Self { config, pair: None, report: None, step_s: STEP_S }
+    }
+
+    /// Propagate from now on in steps of at most `step_s` (a coarser target,
+    /// for a check that samples the path; the flight software keeps
+    /// [`STEP_S`]).
+    pub fn set_step(&mut self, step_s: f64) {
+        if step_s.is_finite() && step_s > 0.0 {
+            self.step_s = step_s;
+        }
     }
 
     /// The configuration.
@@ -144,7 +155,7 @@ impl J2FreePropagator {
                 pair
             }
         };
-        let pair = propagate(&field, pair, t, STEP_S);
+        let pair = propagate(&field, pair, t, self.step_s);
         self.pair = Some(pair);
         relative_state(&field, &pair)
     }
