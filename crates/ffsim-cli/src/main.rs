@@ -73,6 +73,18 @@ fn run(path: Option<PathBuf>, out: Option<PathBuf>) -> ExitCode {
         Ok(s) => s,
         Err(code) => return code,
     };
+    // The checks that need the models first: a refused scenario writes
+    // nothing, and the warnings come before a long run, not after it.
+    let checks = match preflight(&scenario) {
+        Ok(checks) => checks,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::FAILURE;
+        }
+    };
+    for w in &checks.warnings {
+        eprintln!("warning: {w}");
+    }
     let directory = out.unwrap_or_else(|| PathBuf::from("out").join(&scenario.name));
     let options = RunOptions { interrupt: Some(interrupt::install()) };
     let mut display = progress::Display::new();
@@ -82,7 +94,7 @@ fn run(path: Option<PathBuf>, out: Option<PathBuf>) -> ExitCode {
         Ok(summary) => {
             say(&summary.to_text());
             say(&format!("outputs: {}\n", directory.display()));
-            for w in &summary.warnings {
+            for w in summary.warnings.iter().filter(|w| !checks.warnings.contains(w)) {
                 eprintln!("warning: {w}");
             }
             match summary.status {

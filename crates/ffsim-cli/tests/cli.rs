@@ -228,3 +228,18 @@ fn sigint_leaves_readable_outputs() {
     assert_eq!(summary["output_rows"].as_u64().unwrap() as usize, lines.len() - 1);
     assert_eq!(summary["stop"]["kind"], "interrupted");
 }
+
+/// A loop too fast for its tick is refused by `ffsim run` before anything is
+/// written, with the key and the way out.
+#[test]
+fn a_fast_loop_is_refused_before_any_output() {
+    let text =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/leo-formation-keeping.toml"))
+            .unwrap()
+            .replace("torque_n_m = 1e-3", "torque_n_m = 4e-3");
+    let (output, out) = run_scenario("fast", &text);
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("deputy[0].control.weights") && stderr.contains("allow_fast_loop = true"), "{stderr}");
+    assert!(!out.exists(), "no outputs for a refused scenario");
+}

@@ -107,6 +107,11 @@ impl FormationDynamics {
         Self { bodies, forces, torques, epoch_tt_seconds, wrenches }
     }
 
+    /// The force models' names, in order (for the summary).
+    pub fn force_names(&self) -> Vec<String> {
+        self.forces.iter().map(|f| f.name().to_string()).collect()
+    }
+
     /// Add a force model (summed with the others from now on).
     pub fn add_force(&mut self, force: Box<dyn ForceModel>) {
         self.forces.push(force);
@@ -215,7 +220,15 @@ impl OdeSystem for FormationDynamics {
             let mut acceleration = Vector3::zeros();
             let mut mass_rate = 0.0;
             for force in &self.forces {
-                mass_rate += force.mass_rate(&state);
+                let rate = force.mass_rate(&state);
+                if !rate.is_finite() {
+                    return Err(DerivativeError {
+                        model: force.name().to_string(),
+                        t,
+                        detail: format!("non-finite mass rate {rate}"),
+                    });
+                }
+                mass_rate += rate;
                 let a = if index == 0 {
                     force.acceleration_eci(&state)
                 } else {

@@ -252,11 +252,12 @@ impl FlightSoftware {
         Ok(probe)
     }
 
-    /// The fastest closed-loop modes of the gain in use (`None` before a
-    /// good gain).
+    /// The fastest closed-loop modes of the latest gain designed (the one in
+    /// use, or the one waiting a tick with `delay`; `None` before a good
+    /// gain).
     pub fn loop_rates(&self) -> Option<LoopRates> {
         let c = &self.controller;
-        let k = c.gain()?;
+        let k = c.latest_gain()?;
         let system = c.design_system();
         let (translation, attitude) = c.loop_rows();
         Some(loop_rates(&system.a, &system.b, k, self.period_s, &translation, &attitude))
@@ -320,7 +321,8 @@ impl FlightSoftware {
     /// Whether every gain update failed (and at least one was tried): the
     /// deputy flew on feed-forward alone.
     pub fn never_had_a_gain(&self) -> bool {
-        self.controller.update_times().count() > 0 && self.controller.gain().is_none()
+        let c = &self.controller;
+        c.update_times().count() > 0 && c.failures() == c.update_times().count()
     }
 
     /// The design's name, as in a scenario.

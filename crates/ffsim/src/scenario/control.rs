@@ -159,7 +159,7 @@ fn base_attitude_target(
                     "missing: attitude = \"inertial\" needs the MRP of the target frame relative to ECI",
                 )
             })?;
-            AttitudeTarget::Inertial(Mrp::from_vector(c.vector(&k("inertial_mrp"), m)?).to_dcm())
+            AttitudeTarget::Inertial(Mrp::from_vector(c.vector(&k("inertial_mrp"), m)?).shadow_switched().to_dcm())
         }
     })
 }
@@ -255,7 +255,7 @@ pub(super) fn deputy_control(
     let weights = SdreWeights::for_wrench(
         c.positive(&wk("position_m"), w.position_m, "a position error size in m")?,
         c.positive(&wk("velocity_m_s"), w.velocity_m_s, "a velocity error size in m/s")?,
-        c.positive(&wk("attitude_deg"), w.attitude_deg, "an attitude error size in deg")?.to_radians(),
+        attitude_size(c, &wk("attitude_deg"), w.attitude_deg)?,
         c.positive(&wk("rate_deg_s"), w.rate_deg_s, "a rate error size in deg/s")?.to_radians(),
         c.positive(&wk("integral_time_s"), w.integral_time_s.unwrap_or(DEFAULT_INTEGRAL_TIME_S), "a time in s")?,
         c.non_negative(&wk("force_n"), w.force_n, "a force size in N (0: no force authority)")?,
@@ -317,6 +317,16 @@ pub(super) fn deputy_control(
         allow_fast_loop: control.allow_fast_loop,
         fail_on_gain_failure: control.fail_on_gain_failure,
     })
+}
+
+/// An attitude error size, deg → rad, in (0°, 360°) (its MRP size is
+/// tan(angle/4): 0 or infinite at the ends).
+fn attitude_size(c: &Checker, key: &str, deg: f64) -> Result<f64, ScenarioError> {
+    let deg = c.positive(key, deg, "an attitude error size in deg")?;
+    if deg >= 360.0 {
+        return Err(c.error(key, format!("got {deg}, expected an attitude error size below 360 deg")));
+    }
+    Ok(deg.to_radians())
 }
 
 /// `[deputy.control.model]` with `model_gravity`: the flight software's

@@ -201,16 +201,18 @@ impl ControlMetrics {
     /// The statistics so far.
     pub fn summary(&self) -> MetricsSummary {
         let rms = |sum: f64| if self.samples > 0 { (sum / self.samples as f64).sqrt() } else { f64::NAN };
+        // No sample after the settling time: no statistics (NaN), not zero.
+        let max = |value: f64| if self.samples > 0 { value } else { f64::NAN };
         let over_time = |sum: f64| if self.flown_s > 0.0 { (sum / self.flown_s).sqrt() } else { f64::NAN };
         MetricsSummary {
             ticks: self.ticks,
             settling_time_s: self.settling_time(),
             position_error_rms_m: rms(self.position_sq.iter().sum()),
-            position_error_max_m: self.position_max,
+            position_error_max_m: max(self.position_max),
             position_error_rms_hill_m: self.position_sq.map(rms),
-            position_error_max_hill_m: self.position_axis_max,
+            position_error_max_hill_m: self.position_axis_max.map(max),
             attitude_error_rms_rad: rms(self.attitude_sq),
-            attitude_error_max_rad: self.attitude_max,
+            attitude_error_max_rad: max(self.attitude_max),
             delta_v_m_s: self.delta_v,
             delta_v_after_settling_m_s: self.delta_v_settled,
             delta_v_per_day_after_settling_m_s: if self.settled_time_s > 0.0 {

@@ -29,7 +29,7 @@ pub mod timeline;
 pub mod trajectory;
 
 pub use output::run_to_directory;
-pub use preflight::{preflight, Preflight};
+pub use preflight::{preflight, preflight_with, Preflight};
 pub use run::{run, run_with};
 pub use runner::{Progress, RunOptions, Simulation};
 pub use summary::{RunStatus, RunSummary};
@@ -56,6 +56,14 @@ pub enum SimError {
     /// The chief's initial state cannot be formed.
     #[error("{source_name}: chief.orbit: {detail}")]
     ChiefOrbit { source_name: String, detail: String },
+    /// A spacecraft's properties are unusable (a scenario edited in code
+    /// after validation).
+    #[error("{name}: {detail}")]
+    Spacecraft { name: String, detail: String },
+    /// A deputy's flight software commands another number of inputs than
+    /// its actuators take (a scenario edited in code after validation).
+    #[error("{deputy}: the flight software's actuation model has {flight_software} inputs, the actuators {hardware}")]
+    InputWidth { deputy: String, flight_software: usize, hardware: usize },
     /// The integrator cannot be built.
     #[error("integrator: {source}")]
     Integrator {
@@ -83,6 +91,9 @@ pub enum SimError {
         #[source]
         source: std::io::Error,
     },
+    /// Interrupted before the run started (Ctrl-C during the checks).
+    #[error("interrupted during the checks before the run")]
+    Interrupted,
     /// The summary could not be serialised.
     #[error("summary.json: {0}")]
     Summary(#[source] serde_json::Error),

@@ -15,10 +15,14 @@
 //!   unstable (the spectral radius of Φ − ΓK at least 1). The limits were
 //!   measured on the sample mission's loop: `docs/validation.md`.
 //! - **Keep-out of the targets.** Each target path is sampled over the run
-//!   (at most one sample per tick and [`KEEP_OUT_SAMPLES_PER_ORBIT`] per
-//!   orbit, evenly spaced, and at the guidance events; a J2-free target
-//!   propagated in steps of [`KEEP_OUT_STEP_S`]) about a two-body
-//!   propagation of the initial chief (the flight software's μ): a target within
+//!   (a sample per tick, or [`KEEP_OUT_SAMPLES_PER_ORBIT`] per orbit if that
+//!   is fewer, and at the guidance events; a J2-free target propagated in
+//!   steps of [`KEEP_OUT_STEP_S`]; within the budget
+//!   [`KEEP_OUT_MAX_SAMPLES`], [`KEEP_OUT_MAX_PROPAGATION_STEPS`], beyond
+//!   which the first part of the run is checked and a warning says so), its
+//!   closest approach between samples by cubic Hermite interpolation of ρ_T
+//!   and ρ̇_T, about a two-body propagation of the initial chief (the flight
+//!   software's μ): a target within
 //!   `safety.keep_out_radius_m` of the chief, or of another deputy's target,
 //!   is refused with its time and range — a relative orbit whose along-track
 //!   excursion reaches the chief is a common mistake. The propagation leaves
@@ -35,6 +39,8 @@ use crate::gnc::model::chief::ChiefState;
 use crate::gnc::{FlightSoftware, FlightSoftwareConfig};
 use crate::scenario::{Scenario, ScenarioError};
 use crate::sensors::{IdealSensors, Sensors};
+use nalgebra::Vector3;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Above this fraction of the Nyquist rate π/P the run is warned about.
 pub const WARN_FRACTION: f64 = 0.25;
@@ -44,9 +50,11 @@ pub const REFUSE_FRACTION: f64 = 2.0 / std::f64::consts::PI;
 /// At most this many samples of a target path per orbit of the chief (and
 /// not more than one per tick).
 pub const KEEP_OUT_SAMPLES_PER_ORBIT: f64 = 500.0;
-/// The J2-free targets' propagation step for the keep-out check, s (RK4 at
-/// 10 s keeps a LEO relative orbit to micrometres over a day).
+/// The J2-free targets' propagation step for the keep-out check, s.
 pub const KEEP_OUT_STEP_S: f64 = 10.0;
+/// The check's budget: samples, and RK4 steps of the J2-free targets.
+pub const KEEP_OUT_MAX_SAMPLES: u64 = 2_000_000;
+pub const KEEP_OUT_MAX_PROPAGATION_STEPS: u64 = 10_000_000;
 
 /// One deputy's loop against its control period.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -99,6 +107,12 @@ pub struct Preflight {
 
 /// Run every check on `scenario`.
 pub fn preflight(scenario: &Scenario) -> Result<Preflight, SimError> {
+    preflight_with(scenario, None)
+}
+
+/// [`preflight`], stopped with [`SimError::Interrupted`] when `interrupt`
+/// is raised (Ctrl-C during a long check).
+pub fn preflight_with(scenario: &Scenario, interrupt: Option<&AtomicBool>) -> Result<Preflight, SimError> {
     let (_, y) = build(scenario)?;
     let chief = SpacecraftTruth::read(&y, 0);
     let mut out = Preflight { loops: vec![None], warnings: Vec::new() };
@@ -167,16 +181,66 @@ pub fn preflight(scenario: &Scenario) -> Result<Preflight, SimError> {
         }
         out.loops.push(Some(check));
     }
-    keep_out(scenario, &chief, started, &mut out)?;
+    keep_out(scenario, &chief, started, interrupt, &mut out)?;
     Ok(out)
 }
 
 /// The target paths against the keep-out radius (module documentation).
+/// The target sample of one deputy at one time: ρ_T and ρ̇_T (Hill axes).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Sample {
+    t: f64,
+    position: Vector3<f64>,
+    velocity: Vector3<f64>,
+}
+
+/// ρ at fraction `s` of the segment from `a` to `b` by cubic Hermite
+/// interpolation of the samples' positions and rotating-frame velocities.
+fn hermite(a: &Sample, b: &Sample, s: f64) -> Vector3<f64> {
+    let h = b.t - a.t;
+    let (s2, s3) = (s * s, s * s * s);
+    a.position * (2.0 * s3 - 3.0 * s2 + 1.0)
+        + a.velocity * (h * (s3 - 2.0 * s2 + s))
+        + b.position * (-2.0 * s3 + 3.0 * s2)
+        + b.velocity * (h * (s3 - s2))
+}
+
+/// The sample times: `k·step` up to `end`, merged in order with the events
+/// (each also flagged: a target may jump there, so it is not interpolated
+/// across), generated as they are needed.
+fn sample_times(step: f64, end: f64, mut events: Vec<f64>) -> impl Iterator<Item = (f64, bool)> {
+    events.retain(|t| *t <= end);
+    events.sort_by(f64::total_cmp);
+    events.dedup();
+    let samples = (end / step).ceil() as u64;
+    let mut regular = (0..=samples).map(move |k| (k as f64 * step).min(end)).peekable();
+    let mut events = events.into_iter().peekable();
+    std::iter::from_fn(move || match (regular.peek().copied(), events.peek().copied()) {
+        (None, None) => None,
+        (Some(r), Some(e)) if e <= r => {
+            events.next();
+            if e == r {
+                regular.next();
+            }
+            Some((e, true))
+        }
+        (Some(r), _) => {
+            regular.next();
+            Some((r, false))
+        }
+        (None, Some(e)) => {
+            events.next();
+            Some((e, true))
+        }
+    })
+}
+
 /// `guidance`: each controlled deputy's, in order, started at t = 0.
 fn keep_out(
     scenario: &Scenario,
     chief: &SpacecraftTruth,
     mut guidance: Vec<Guidance>,
+    interrupt: Option<&AtomicBool>,
     out: &mut Preflight,
 ) -> Result<(), SimError> {
     let radius = scenario.safety.keep_out_radius_m;
@@ -193,21 +257,40 @@ fn keep_out(
         g.set_propagation_step(KEEP_OUT_STEP_S);
     }
     let duration = scenario.duration_s;
-    let ticks = (duration / scenario.control_period_s).ceil();
     let a = scenario.chief.elements.p / (1.0 - scenario.chief.elements.e.powi(2));
-    let mu = controlled.first().map_or(crate::astro::constants::GM_EARTH, |(_, _, c)| c.constants.mu_m3_s2);
-    let orbits = duration / (2.0 * std::f64::consts::PI * (a.powi(3) / mu).sqrt());
-    let samples = ticks.min((orbits * KEEP_OUT_SAMPLES_PER_ORBIT).ceil()).clamp(1.0, 1e7) as usize;
-    let step = duration / samples as f64;
-    let mut times: Vec<f64> = (0..=samples).map(|k| (k as f64 * step).min(duration)).collect();
-    for (_, _, c) in &controlled {
-        times.extend(c.guidance.events().iter().map(|e| e.time_s).filter(|t| *t <= duration));
+    let mu = controlled[0].2.constants.mu_m3_s2;
+    let period = 2.0 * std::f64::consts::PI * (a.powi(3) / mu).sqrt();
+    // The budget: J2-free targets propagate the whole span in steps of
+    // KEEP_OUT_STEP_S, every target is sampled; a longer span is checked in
+    // part, and said so.
+    let has_j2_free = controlled.iter().any(|(_, _, c)| c.guidance.has_propagated_target());
+    let mut end = duration.min(KEEP_OUT_MAX_SAMPLES as f64 * period / KEEP_OUT_SAMPLES_PER_ORBIT);
+    if has_j2_free {
+        end = end.min(KEEP_OUT_MAX_PROPAGATION_STEPS as f64 * KEEP_OUT_STEP_S);
     }
-    times.sort_by(f64::total_cmp);
-    times.dedup();
-    let mut positions = vec![nalgebra::Vector3::zeros(); controlled.len()];
-    for t in times {
-        for (k, ((index, name, config), g)) in controlled.iter().zip(guidance.iter_mut()).enumerate() {
+    if end < duration {
+        out.warnings.push(format!(
+            "the keep-out of the target paths was checked over the first {end:.0} s of the {duration:.0} s run (the check's budget)"
+        ));
+    }
+    let step = scenario.control_period_s.max(period / KEEP_OUT_SAMPLES_PER_ORBIT).min(end.max(f64::MIN_POSITIVE));
+    let events: Vec<f64> =
+        controlled.iter().flat_map(|(_, _, c)| c.guidance.events().into_iter().map(|e| e.time_s)).collect();
+    let mut previous: Vec<Option<Sample>> = vec![None; controlled.len()];
+    let mut current: Vec<Sample> = Vec::with_capacity(controlled.len());
+    let refuse = |index: usize, detail: String| {
+        SimError::Scenario(ScenarioError::new(
+            &scenario.source,
+            format!("deputy[{index}].guidance.translation"),
+            detail,
+        ))
+    };
+    for (count, (t, at_event)) in sample_times(step, end, events).enumerate() {
+        if count % 1024 == 0 && interrupt.is_some_and(|f| f.load(Ordering::Relaxed)) {
+            return Err(SimError::Interrupted);
+        }
+        current.clear();
+        for ((index, name, config), g) in controlled.iter().zip(guidance.iter_mut()) {
             let mu = config.constants.mu_m3_s2;
             let Ok((r, v)) = propagate_two_body(mu, &chief.position, &chief.velocity, t) else {
                 out.warnings.push(format!(
@@ -216,43 +299,70 @@ fn keep_out(
                 return Ok(());
             };
             let chief_t = ChiefState { mu, position: r, velocity: v, gravity: config.constants.gravity };
-            let target = match g.translation(t, &chief_t) {
-                Ok(target) => target,
-                Err(e) => {
-                    return Err(SimError::Scenario(ScenarioError::new(
-                        &scenario.source,
-                        format!("deputy[{index}].guidance.translation"),
-                        format!("the target cannot be evaluated at t = {t:.1} s: {e}"),
-                    )))
-                }
-            };
-            let range = target.position.norm();
-            if range < radius {
-                return Err(SimError::Scenario(ScenarioError::new(
-                    &scenario.source,
-                    format!("deputy[{index}].guidance.translation"),
-                    format!(
-                        "the target passes {range:.3} m from the chief at t = {t:.1} s, inside safety.keep_out_radius_m = {radius} m (a relative orbit whose along-track excursion reaches the chief?)"
-                    ),
-                )));
-            }
-            positions[k] = target.position;
+            let target = g
+                .translation(t, &chief_t)
+                .map_err(|e| refuse(*index, format!("the target cannot be evaluated at t = {t:.1} s: {e}")))?;
+            current.push(Sample { t, position: target.position, velocity: target.velocity });
         }
-        for a in 0..controlled.len() {
-            for b in (a + 1)..controlled.len() {
-                let range = (positions[a] - positions[b]).norm();
+        // The closest approach on the segment since the last sample (by
+        // interpolation, not across an event where a target may jump).
+        let fractions: &[f64] = if at_event { &[1.0] } else { &[0.125, 0.25, 0.375, 0.5, 0.625, 0.75, 0.875, 1.0] };
+        for &f in fractions {
+            let at = |k: usize| match previous[k] {
+                Some(p) if f < 1.0 => hermite(&p, &current[k], f),
+                _ => current[k].position,
+            };
+            let when = previous[0].map_or(t, |p| p.t + f * (t - p.t));
+            for a in 0..controlled.len() {
+                let range = at(a).norm();
                 if range < radius {
-                    return Err(SimError::Scenario(ScenarioError::new(
-                        &scenario.source,
-                        format!("deputy[{}].guidance.translation", controlled[b].0),
+                    return Err(refuse(
+                        controlled[a].0,
                         format!(
-                            "its target passes {range:.3} m from {}'s target at t = {t:.1} s, inside safety.keep_out_radius_m = {radius} m",
-                            controlled[a].1
+                            "the target passes {range:.3} m from the chief at t = {when:.1} s, inside safety.keep_out_radius_m = {radius} m (a relative orbit whose along-track excursion reaches the chief?)"
                         ),
-                    )));
+                    ));
+                }
+                for b in (a + 1)..controlled.len() {
+                    let range = (at(a) - at(b)).norm();
+                    if range < radius {
+                        return Err(refuse(
+                            controlled[b].0,
+                            format!(
+                                "its target passes {range:.3} m from {}'s target at t = {when:.1} s, inside safety.keep_out_radius_m = {radius} m",
+                                controlled[a].1
+                            ),
+                        ));
+                    }
                 }
             }
+        }
+        for (slot, sample) in previous.iter_mut().zip(&current) {
+            *slot = Some(*sample);
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Hermite interpolation is exact for a cubic path; the sample times
+    /// merge the events in order, flagged, without listing ahead.
+    #[test]
+    fn interpolation_and_sample_times() {
+        let path = |t: f64| Vector3::new(t * t * t - t, 2.0 * t, 1.0);
+        let speed = |t: f64| Vector3::new(3.0 * t * t - 1.0, 2.0, 0.0);
+        let (a, b) = (
+            Sample { t: 1.0, position: path(1.0), velocity: speed(1.0) },
+            Sample { t: 3.0, position: path(3.0), velocity: speed(3.0) },
+        );
+        for s in [0.0, 0.3, 0.5, 1.0] {
+            assert!((hermite(&a, &b, s) - path(1.0 + 2.0 * s)).norm() < 1e-12);
+        }
+        let times: Vec<(f64, bool)> = sample_times(2.0, 7.0, vec![3.0, 4.0, 9.0]).collect();
+        assert_eq!(times, vec![(0.0, false), (2.0, false), (3.0, true), (4.0, true), (6.0, false), (7.0, false)]);
+        assert_eq!(sample_times(1e-3, 1e12, vec![]).take(3).count(), 3);
+    }
 }

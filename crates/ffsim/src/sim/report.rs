@@ -10,7 +10,6 @@ use super::summary::{
 use super::StopReason;
 use crate::astro::time::format_utc;
 use crate::dynamics::integrator::{Method, Tolerances};
-use crate::env::ForceModel;
 use crate::event_log::Event;
 use crate::scenario::Scenario;
 
@@ -65,7 +64,7 @@ pub(super) fn summarise(scenario: &Scenario, sim: &Simulation, outcome: &Outcome
         assumptions: Assumptions {
             knowledge: describe(&knowledge, "none (no controlled deputy)"),
             actuation: describe(&actuation, "none (no controlled deputy)"),
-            truth_forces: vec![super::setup::gravity_model(scenario.gravity).name().to_string()],
+            truth_forces: sim.dynamics.force_names(),
         },
         warnings,
         epoch_utc: format_utc(&scenario.epoch),

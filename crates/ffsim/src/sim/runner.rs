@@ -19,7 +19,7 @@
 //! an interrupt (Ctrl-C: the flag of [`RunOptions`]) or `safety.max_wall_s`.
 
 use super::metrics::ControlMetrics;
-use super::preflight::{preflight, LoopCheck, Preflight};
+use super::preflight::{LoopCheck, Preflight};
 use super::ranges::RangeTracker;
 use super::safety::{Divergence, KeepOutViolation, SafetyMonitor};
 use super::setup::build;
@@ -105,7 +105,9 @@ pub(super) struct Controlled {
     pub(super) schedule: Schedule,
     /// The segment of `schedule` being applied.
     pub(super) segment: usize,
-    /// The wrench applied now (for the metrics), body axes.
+    /// The wrench applied now (for the metrics), body axes, and the mass at
+    /// the start of the interval being flown.
+    pub(super) mass_at_start: f64,
     pub(super) force: Vector3<f64>,
     pub(super) torque: Vector3<f64>,
     pub(super) check: Option<LoopCheck>,
@@ -135,7 +137,12 @@ impl Simulation {
     /// The truth model, integrator, flight software and initial state of a
     /// scenario, after the checks that need them ([`preflight`]).
     pub fn new(scenario: &Scenario) -> Result<Self, SimError> {
-        let checks = preflight(scenario)?;
+        Self::new_with(scenario, None)
+    }
+
+    /// [`Simulation::new`], its checks stopped when `interrupt` is raised.
+    pub fn new_with(scenario: &Scenario, interrupt: Option<&AtomicBool>) -> Result<Self, SimError> {
+        let checks = super::preflight::preflight_with(scenario, interrupt)?;
         let (dynamics, y) = build(scenario)?;
         let integrator = Integrator::new(scenario.integrator, dynamics.dimension())
             .map_err(|source| SimError::Integrator { source })?;
@@ -144,6 +151,13 @@ impl Simulation {
         for (k, deputy) in scenario.deputies.iter().enumerate() {
             let Some(control) = &deputy.control else { continue };
             let config = &control.flight_software;
+            if config.actuation.inputs() != deputy.actuation.inputs() {
+                return Err(SimError::InputWidth {
+                    deputy: deputy.name.clone(),
+                    flight_software: config.actuation.inputs(),
+                    hardware: deputy.actuation.inputs(),
+                });
+            }
             let fsw = FlightSoftware::new(config)
                 .map_err(|source| SimError::FlightSoftwareSetup { deputy: deputy.name.clone(), source })?;
             guidance_events
@@ -158,6 +172,7 @@ impl Simulation {
                 measurements: Vec::with_capacity(8),
                 schedule: Schedule::default(),
                 segment: 0,
+                mass_at_start: deputy.spacecraft.mass_kg,
                 force: Vector3::zeros(),
                 torque: Vector3::zeros(),
                 check: checks.loops.get(k + 1).copied().flatten(),
@@ -231,12 +246,14 @@ impl Simulation {
     /// metrics. On failure the state is the last accepted step.
     pub fn advance_to(&mut self, t_end: f64) -> Result<(), IntegrationError> {
         let t0 = self.t;
+        for d in &mut self.deputies {
+            d.mass_at_start = SpacecraftTruth::read(&self.y, d.index).mass_kg;
+        }
         let started = Instant::now();
         let result = self.integrator.advance(&mut self.dynamics, &mut self.t, &mut self.y, t_end);
         self.truth_s += started.elapsed().as_secs_f64();
         for d in &mut self.deputies {
-            let mass = self.y[d.index * crate::dynamics::formation::STATE_SIZE + 13];
-            d.metrics.record_interval(t0, self.t, &d.force, &d.torque, mass);
+            d.metrics.record_interval(t0, self.t, &d.force, &d.torque, d.mass_at_start);
         }
         result
     }
@@ -275,7 +292,7 @@ impl Simulation {
         for k in 0..self.deputies.len() {
             let next = self.deputies[k].segment + 1;
             if let Some(s) = self.deputies[k].schedule.segments.get(next) {
-                if (s.start_s - self.t).abs() <= super::timeline::COINCIDENT * self.t.abs().max(1.0) {
+                if super::timeline::same(s.start_s, self.t) {
                     self.apply_segment(k, next);
                 }
             }
@@ -319,7 +336,7 @@ impl Simulation {
     fn log_guidance(&mut self) {
         let t = self.t;
         while let Some((time_s, deputy, what)) = self.guidance_events.get(self.next_guidance) {
-            if *time_s > t + super::timeline::COINCIDENT * t.abs().max(1.0) {
+            if *time_s > t && !super::timeline::same(*time_s, t) {
                 break;
             }
             self.events.push(RunEvent::Guidance { time_s: *time_s, deputy: deputy.clone(), what: *what });

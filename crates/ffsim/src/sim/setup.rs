@@ -18,11 +18,15 @@ use crate::scenario::{AttitudeReference, GravityModel, InitialAttitude, Scenario
 use nalgebra::Vector3;
 
 /// The gravity force model a scenario asks for.
+/// (A scenario edited in code after validation can hold a degree out of
+/// range: point mass plus the nearest available degree, 2..=6.)
 pub fn gravity_model(model: GravityModel) -> Gravity {
     match model {
         GravityModel::PointMass => Gravity::point_mass(crate::astro::constants::GM_EARTH),
-        GravityModel::Zonal { degree } => Gravity::egm96_zonal(degree)
-            .unwrap_or_else(|| unreachable!("zonal degree {degree} was validated with the scenario")),
+        GravityModel::Zonal { degree } => {
+            let degree = degree.clamp(2, crate::env::gravity::MAX_ZONAL_DEGREE);
+            Gravity::egm96_zonal(degree).unwrap_or_else(|| Gravity::point_mass(crate::astro::constants::GM_EARTH))
+        }
     }
 }
 
@@ -36,11 +40,11 @@ pub fn build(scenario: &Scenario) -> Result<(FormationDynamics, Vec<f64>), SimEr
         orbit_error(format!("the initial state r = {r:?} m, v = {v:?} m/s has no Hill frame (r × v = 0)"))
     })?;
 
-    let mut bodies = vec![body("chief", &scenario.chief.spacecraft)];
+    let mut bodies = vec![body("chief", &scenario.chief.spacecraft)?];
     let mut truths = vec![truth(r, v, &scenario.chief.spacecraft, &scenario.chief.attitude, &hill)];
     for deputy in &scenario.deputies {
         let (dr, dv) = hill.relative_from_hill(&deputy.position_hill_m, &deputy.velocity_hill_m_s);
-        bodies.push(body(&deputy.name, &deputy.spacecraft));
+        bodies.push(body(&deputy.name, &deputy.spacecraft)?);
         truths.push(truth(dr, dv, &deputy.spacecraft, &deputy.attitude, &hill));
     }
     let mut y = vec![0.0; truths.len() * STATE_SIZE];
@@ -52,10 +56,11 @@ pub fn build(scenario: &Scenario) -> Result<(FormationDynamics, Vec<f64>), SimEr
     Ok((FormationDynamics::new(bodies, forces, Vec::new(), epoch_tt), y))
 }
 
-fn body(name: &str, spacecraft: &Spacecraft) -> SpacecraftBody {
+fn body(name: &str, spacecraft: &Spacecraft) -> Result<SpacecraftBody, SimError> {
+    // Validated with the scenario; checked again for a scenario edited in code.
     let inertia_inverse = crate::dynamics::rigid_body::validate_inertia(&spacecraft.inertia_kg_m2)
-        .unwrap_or_else(|e| unreachable!("inertia of {name} was validated: {e}"));
-    SpacecraftBody { name: name.to_string(), inertia_body: spacecraft.inertia_kg_m2, inertia_inverse }
+        .map_err(|source| SimError::Spacecraft { name: name.to_string(), detail: source.to_string() })?;
+    Ok(SpacecraftBody { name: name.to_string(), inertia_body: spacecraft.inertia_kg_m2, inertia_inverse })
 }
 
 fn truth(

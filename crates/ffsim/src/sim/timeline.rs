@@ -8,12 +8,15 @@
 //! Nothing is listed ahead: output times `kΔ` (and the duration, always the
 //! last) and ticks `kP` before the end are generated as the run reaches them
 //! (computed as k·Δ, never accumulated), so a run of 10¹² s costs no memory
-//! before it starts. Boundaries within [`COINCIDENT`] (relative) of each
-//! other are one, at the earliest of them (an output's own time when it is
-//! one of them).
+//! before it starts. Boundaries within [`COINCIDENT_ULPS`] units in the last
+//! place of each other (the rounding of k·Δ against j·P) are one, at the
+//! earliest of them (an output's own time when it is one of them); anything
+//! farther apart — a thruster edge half a millisecond after a tick at
+//! t = 10⁶ s — stays a boundary of its own.
 
-/// Two boundaries closer than this times max(|t|, 1 s) are one.
-pub const COINCIDENT: f64 = 1e-9;
+/// Two boundaries closer than this many units in the last place of
+/// max(|t|, 1 s) are one.
+pub const COINCIDENT_ULPS: f64 = 64.0;
 
 /// What happens at a boundary.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -64,14 +67,15 @@ impl std::fmt::Debug for Timeline {
     }
 }
 
-fn same(a: f64, b: f64) -> bool {
-    (a - b).abs() <= COINCIDENT * a.abs().max(b.abs()).max(1.0)
+/// Whether `a` and `b` are one boundary.
+pub fn same(a: f64, b: f64) -> bool {
+    (a - b).abs() <= COINCIDENT_ULPS * f64::EPSILON * a.abs().max(b.abs()).max(1.0)
 }
 
 impl Timeline {
     /// Outputs every `output_interval_s`, ticks every `tick_period_s` (none
     /// when `None`), guidance events at `guidance_times` (any order; those
-    /// outside (0, duration) are dropped).
+    /// outside [0, duration) are dropped).
     pub fn new(
         duration_s: f64,
         output_interval_s: f64,
@@ -83,7 +87,7 @@ impl Timeline {
             Some(p) => Box::new(tick_times(duration_s, p)),
             None => Box::new(std::iter::empty()),
         };
-        let mut guidance: Vec<f64> = guidance_times.into_iter().filter(|t| *t > 0.0 && *t < duration_s).collect();
+        let mut guidance: Vec<f64> = guidance_times.into_iter().filter(|t| *t >= 0.0 && *t < duration_s).collect();
         guidance.sort_by(f64::total_cmp);
         guidance.dedup_by(|a, b| same(*a, *b));
         Self {
@@ -161,7 +165,7 @@ mod tests {
     /// ones as one boundary.
     #[test]
     fn boundaries_merge_in_time_order() {
-        let mut t = Timeline::new(10.0, 5.0, Some(2.0), [3.0, 6.0, 0.0, 11.0]);
+        let mut t = Timeline::new(10.0, 5.0, Some(2.0), [3.0, 6.0, 0.0, 11.0, -1.0]);
         let mut seen = Vec::new();
         while let Some(b) = t.next_boundary() {
             if b.time_s == 4.0 {
@@ -173,7 +177,7 @@ mod tests {
         assert_eq!(
             seen,
             vec![
-                (0.0, true, true, false, false),
+                (0.0, true, true, true, false),
                 (2.0, false, true, false, false),
                 (3.0, false, false, true, false),
                 (4.0, false, true, false, false),
@@ -184,6 +188,16 @@ mod tests {
                 (10.0, true, false, false, false),
             ]
         );
+    }
+
+    /// Near t = 10⁶ s an edge 0.5 ms after a tick is its own boundary; the
+    /// rounding of k·Δ against j·P is not.
+    #[test]
+    fn the_coincidence_tolerance_is_a_few_ulps() {
+        let t = 1e6;
+        assert!(!same(t, t + 5e-4));
+        assert!(same(t, t + 4.0 * f64::EPSILON * t));
+        assert!(same(12345.0 * 0.1, 1234.5));
     }
 
     /// A huge run lists nothing ahead: the first boundaries come at once.

@@ -99,7 +99,12 @@ fn spectral_radius(m: &DMatrix<f64>) -> f64 {
     if !m.iter().all(|v| v.is_finite()) {
         return f64::NAN;
     }
-    m.complex_eigenvalues().iter().map(|l| l.norm()).fold(0.0, f64::max)
+    // The QR iteration capped (it converges in a few dozen sweeps on a
+    // finite matrix): NaN if it does not.
+    match nalgebra::Schur::try_new(m.clone(), f64::EPSILON, 10_000) {
+        Some(schur) => schur.complex_eigenvalues().iter().map(|l| l.norm()).fold(0.0, f64::max),
+        None => f64::NAN,
+    }
 }
 
 #[cfg(test)]

@@ -19,6 +19,10 @@
 use crate::gnc::model::sdc::model::{DW, EV};
 use nalgebra::{DMatrix, Matrix6};
 
+/// A cap on the SVD's iterations (it converges in a few dozen on any finite
+/// 6 × 6 matrix).
+const SVD_ITERATIONS: usize = 1000;
+
 /// Workspace for the margin of an N-input model.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MarginWorkspace {
@@ -39,9 +43,17 @@ impl MarginWorkspace {
         if inputs < 6 {
             return 0.0;
         }
-        let s = if inputs == 6 {
+        // The SVD iterates on its input: a non-finite one never converges.
+        for j in 0..inputs {
+            for i in 0..3 {
+                if !(b[(EV + i, j)].is_finite() && b[(DW + i, j)].is_finite()) {
+                    return f64::NAN;
+                }
+            }
+        }
+        let square = if inputs == 6 {
             // Square: the block itself (its SVD is static and allocation-free).
-            Matrix6::from_fn(|i, j| b[(if i < 3 { EV + i } else { DW + i - 3 }, j)]).singular_values()
+            Matrix6::from_fn(|i, j| b[(if i < 3 { EV + i } else { DW + i - 3 }, j)])
         } else {
             let f = &mut self.transposed;
             for j in 0..inputs {
@@ -51,8 +63,12 @@ impl MarginWorkspace {
                 }
             }
             householder_triangle(f);
-            Matrix6::from_fn(|i, j| if i <= j { f[(i, j)] } else { 0.0 }).singular_values()
+            Matrix6::from_fn(|i, j| if i <= j { f[(i, j)] } else { 0.0 })
         };
+        let Some(svd) = nalgebra::SVD::try_new(square, false, false, f64::EPSILON, SVD_ITERATIONS) else {
+            return f64::NAN;
+        };
+        let s = svd.singular_values;
         let (min, max) = (s.min(), s.max());
         if max.is_nan() || min.is_nan() {
             f64::NAN
@@ -131,6 +147,17 @@ mod tests {
         f[(5, 5)] = 1e-10;
         let got = MarginWorkspace::new(6).margin(&b_with(&f));
         assert!((got - 1e-10).abs() <= 1e-22, "{got:e}");
+    }
+
+    /// A non-finite block has a NaN margin, at once (the SVD would not
+    /// converge on it).
+    #[test]
+    fn a_non_finite_block_is_nan_not_a_hang() {
+        let mut f = DMatrix::from_fn(6, 6, |i, j| if i == j { 1.0 } else { 0.0 });
+        f[(2, 3)] = f64::NAN;
+        assert!(MarginWorkspace::new(6).margin(&b_with(&f)).is_nan());
+        f[(2, 3)] = f64::INFINITY;
+        assert!(MarginWorkspace::new(6).margin(&b_with(&f)).is_nan());
     }
 
     /// Fewer than six inputs, a layout without torque, an empty block.

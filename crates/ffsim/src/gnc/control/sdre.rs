@@ -32,11 +32,11 @@
 //! After its first gain update a tick allocates nothing (tested with a
 //! counting allocator in `tests/allocation.rs`).
 
-use super::feedforward::{drift_wrench, wrench_for, Feedforward};
+use super::feedforward::{drift_wrench, Feedforward};
+use super::lqr::{linearised, LinearBaseline};
 use super::margin::MarginWorkspace;
 use super::timing::UpdateTimes;
 use crate::gnc::model::sdc::model::EV;
-use crate::gnc::model::sdc::orbit::{self, OrbitCoefficients};
 use crate::gnc::model::sdc::scaling::Scaling;
 use crate::gnc::model::sdc::{ChiefMotion, SdcModel, SdcSystem};
 use crate::gnc::model::target::TargetState;
@@ -44,6 +44,10 @@ use nalgebra::{DMatrix, DVector, Vector3};
 use riccati::newton::{NewtonOptions, WarmCare};
 use riccati::RiccatiError;
 use std::time::Instant;
+
+/// Failed updates explained by a PBH test (the flight software keeps the
+/// first 20 events in full).
+const EXPLAINED_FAILURES: u64 = 20;
 
 /// Characteristic sizes (Bryson's rule): `Q = diag(1/size²)` per state,
 /// `R = diag(1/size²)` per input, in the units a user thinks in.
@@ -196,12 +200,6 @@ fn remove_absent_inputs(system: &mut SdcSystem, inputs_on: &[bool]) {
     }
 }
 
-/// The linear LQR's constant model: chief and target rates at its design tick.
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct LinearReference {
-    orbit: OrbitCoefficients,
-}
-
 /// The controller's state across ticks.
 #[derive(Debug, Clone)]
 pub struct SdreController {
@@ -215,9 +213,10 @@ pub struct SdreController {
     inputs_on: Vec<bool>,
     feedforward: Feedforward,
     system: SdcSystem,
-    /// The linearised model of the LQR designs.
+    /// The linearised model of the LQR designs, and the linear LQR's
+    /// constant model.
     linear: SdcSystem,
-    linear_reference: Option<LinearReference>,
+    baseline: LinearBaseline,
     scaled: SdcSystem,
     g_scaled: DMatrix<f64>,
     margin: MarginWorkspace,
@@ -312,7 +311,7 @@ impl SdreController {
             feedforward,
             system: model.zero_system(),
             linear: model.zero_system(),
-            linear_reference: None,
+            baseline: LinearBaseline::default(),
             scaled: model.zero_system(),
             g_scaled: DMatrix::zeros(n, n),
             margin: MarginWorkspace::new(inputs),
@@ -426,20 +425,13 @@ impl SdreController {
         TickOutcome { updated, failure, non_finite_command }
     }
 
-    /// The linearised model at the chief (ρ = 0) and zero attitude and rate
-    /// error, with this tick's chief and target rates; for the linear LQR,
-    /// its orbital block is kept as the constant model of its feed-forward.
+    /// The linearised model of this tick ([`super::lqr`]); for the linear
+    /// LQR, kept as its constant model.
     fn build_linear(&mut self, chief: &ChiefMotion, target: &TargetState) {
-        let origin = TargetState {
-            position: Vector3::zeros(),
-            velocity: Vector3::zeros(),
-            acceleration: Vector3::zeros(),
-            ..*target
-        };
-        self.model.build(chief, &origin, &self.zero_state, &mut self.linear);
+        linearised(&self.model, chief, target, &self.zero_state, &mut self.linear);
         remove_absent_inputs(&mut self.linear, &self.inputs_on);
         if self.settings.design == Design::Lqr {
-            self.linear_reference = Some(LinearReference { orbit: orbit::tschauner_hempel(chief) });
+            self.baseline.keep(chief);
         }
     }
 
@@ -447,21 +439,10 @@ impl SdreController {
     /// just built, or the linear LQR's from its constant model.
     fn compute_feedforward(&mut self, target: &TargetState, known_acceleration: &Vector3<f64>) {
         let (mass, j) = (self.model.mass, &self.model.body.inertia);
-        let wrench = match &self.linear_reference {
-            Some(reference) if self.settings.design == Design::Lqr => {
-                // The linear model along the reference, the body on the
-                // target frame ([BH] = [TH], w = ω_T):
-                // d_ev = A21₀ρ_T + A22₀ρ̇_T − ρ̈_T + a_known(ρ_T, ρ̇_T),
-                // d_δω = −J⁻¹(ω_T × Jω_T) − ω̇_T.
-                let d_ev = reference.orbit.a21 * target.position + reference.orbit.a22 * target.velocity
-                    - target.acceleration
-                    + known_acceleration;
-                let w = target.rates.omega;
-                let d_dw = -(self.model.body.inertia_inverse * w.cross(&(j * w))) - target.rates.omega_dot;
-                wrench_for(&(target.hill_from_target.transpose() * d_ev), &d_dw, mass, j)
-            }
-            _ => drift_wrench(&self.system, mass, j),
-        };
+        let linear = (self.settings.design == Design::Lqr)
+            .then(|| self.baseline.drift_wrench(&self.model.body, mass, target, known_acceleration))
+            .flatten();
+        let wrench = linear.unwrap_or_else(|| drift_wrench(&self.system, mass, j));
         self.feedforward.inputs_for(&wrench, &mut self.feedforward_input);
     }
 
@@ -501,13 +482,21 @@ impl SdreController {
             // The warm state may hold a reference that no longer helps; the
             // next update warm-starts from the last good P̃ (left unchanged).
             self.warm.reset();
-            let pbh = riccati::structure::stabilisability(
-                &self.scaled.a,
-                &self.scaled.b,
-                riccati::structure::DEFAULT_RANK_TOLERANCE,
-            )
-            .map(|r| format!("; PBH stabilisability margin {:.3e} at eigenvalue {:?}", r.margin, r.worst_eigenvalue))
-            .unwrap_or_default();
+            // The PBH test (an eigen-decomposition) explains the first
+            // failures; a run of failures is not slowed by it at every tick.
+            let pbh = if self.failures < EXPLAINED_FAILURES {
+                riccati::structure::stabilisability(
+                    &self.scaled.a,
+                    &self.scaled.b,
+                    riccati::structure::DEFAULT_RANK_TOLERANCE,
+                )
+                .map(|r| {
+                    format!("; PBH stabilisability margin {:.3e} at eigenvalue {:?}", r.margin, r.worst_eigenvalue)
+                })
+                .unwrap_or_default()
+            } else {
+                String::new()
+            };
             return Err(GainFailure::Riccati { source: e, pbh });
         }
         // K̃ = R̃⁻¹ B̃ᵀ P̃, then K = U K̃ S⁻¹.
@@ -528,6 +517,16 @@ impl SdreController {
     /// The gain in use, if any (inputs × states, physical units).
     pub fn gain(&self) -> Option<&DMatrix<f64>> {
         self.has_gain.then_some(&self.gain)
+    }
+
+    /// The latest gain designed: the one waiting a tick with `delay`, else
+    /// the one in use.
+    pub fn latest_gain(&self) -> Option<&DMatrix<f64>> {
+        if self.has_pending {
+            Some(&self.pending)
+        } else {
+            self.gain()
+        }
     }
 
     /// The command of the last tick, u (N inputs).

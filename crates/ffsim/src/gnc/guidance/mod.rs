@@ -84,6 +84,19 @@ impl GuidanceEventKind {
 }
 
 impl GuidanceConfig {
+    /// Whether a target is propagated (a J2-free one: its cost grows with
+    /// the time spanned).
+    pub fn has_propagated_target(&self) -> bool {
+        fn propagated(t: &TranslationTarget) -> bool {
+            match t {
+                TranslationTarget::J2Free(_) => true,
+                TranslationTarget::Transfer { from, to, .. } => propagated(from) || propagated(to),
+                _ => false,
+            }
+        }
+        propagated(&self.translation)
+    }
+
     /// Every start and end of a transfer or slew, in time order.
     pub fn events(&self) -> Vec<GuidanceEvent> {
         let mut out = Vec::new();
@@ -128,6 +141,10 @@ pub enum GuidanceError {
     RelativeOrbit(#[from] RelativeOrbitError),
     #[error("attitude target: {0}")]
     Attitude(#[from] AttitudeTargetError),
+    /// The target came out NaN or infinite (a configuration at the edge of
+    /// the representable, e.g. an MRP of 1e300).
+    #[error("the target is not finite")]
+    NotFinite,
 }
 
 /// A translation target being flown: the configuration's tree with the run
@@ -224,7 +241,12 @@ impl Guidance {
     pub fn evaluate(&mut self, t: f64, chief: &ChiefView) -> Result<TargetState, GuidanceError> {
         let translation = self.translation.evaluate(t, &chief.state)?;
         let attitude = self.attitude.evaluate(t, &chief.hill, &translation)?;
-        Ok(TargetState::new(&translation, &attitude))
+        let target = TargetState::new(&translation, &attitude);
+        if target.is_finite() {
+            Ok(target)
+        } else {
+            Err(GuidanceError::NotFinite)
+        }
     }
 
     /// The translation target alone at time `t` (the keep-out check of the

@@ -64,6 +64,14 @@ impl TargetState {
         }
     }
 
+    /// Whether every number is finite.
+    pub fn is_finite(&self) -> bool {
+        [self.position, self.velocity, self.acceleration, self.rates.omega, self.rates.omega_dot]
+            .iter()
+            .all(|v| v.iter().all(|x| x.is_finite()))
+            && self.hill_from_target.iter().all(|x| x.is_finite())
+    }
+
     /// The translation part.
     pub fn translation(&self) -> RelativeState {
         RelativeState { position: self.position, velocity: self.velocity, acceleration: self.acceleration }

@@ -1,5 +1,6 @@
 use super::*;
 use crate::astro::constants::GM_EARTH;
+use crate::gnc::model::sdc::orbit;
 use crate::gnc::model::sdc::{BodyModel, IntegralStates, SdcOptions};
 use crate::gnc::model::{ActuationModel, TargetRates};
 use nalgebra::{Matrix3, Vector3 as V3};
