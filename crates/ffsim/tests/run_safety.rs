@@ -150,8 +150,8 @@ fn the_step_budget_stops_the_run() {
     let summary = run(&scenario, |_| Ok(())).unwrap();
     assert_eq!(summary.status, RunStatus::Failed);
     let error = summary.error.unwrap();
-    assert!(error.contains("3 integrator steps since the last output"), "{error}");
-    assert_eq!(summary.output_rows, 1);
+    assert!(error.contains("3 steps since the last output, the limit safety.max_steps_per_output"), "{error}");
+    assert_eq!(summary.output_rows, 2, "t = 0 and the stop");
 }
 
 /// `safety.max_wall_s` ends a run as `"timeout"` with its rows; an interrupt

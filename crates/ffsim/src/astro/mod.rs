@@ -4,6 +4,7 @@
 
 pub mod constants;
 pub mod elements;
+pub mod ellipsoid;
 pub mod hill;
 pub mod kepler;
 pub mod propagation;

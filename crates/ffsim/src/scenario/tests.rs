@@ -229,4 +229,16 @@ fn safety_defaults_and_checks() {
     assert!(e.detail.contains("max_range_m"), "{e}");
     let e = error_of(&format!("{MINIMAL}[deputy.attitude]\nangular_velocity_deg_s = [90.0, 0.0, 0.0]\n"));
     assert_eq!(e.key, "deputy[0].attitude.angular_velocity_deg_s", "{e}");
+    // Under the ground (the chief is at perigee, 552 km up over the
+    // equator), or on another orbit.
+    let far = |position: &str| {
+        format!("{}\n[safety]\nmax_range_m = 1e7\n", edited("position_hill_m = [0.0, 100.0, 0.0]", position))
+    };
+    let e = error_of(&far("position_hill_m = [-600e3, 0.0, 0.0]"));
+    assert_eq!(e.key, "deputy[0].position_hill_m", "{e}");
+    assert!(e.detail.contains("48.136 km") && e.detail.contains("km below the Earth's surface"), "{e}");
+    Scenario::from_toml(&far("position_hill_m = [-500e3, 0.0, 0.0]"), "test.toml").unwrap();
+    let e = error_of(&edited("velocity_hill_m_s = [0.0, 0.0, 0.0]", "velocity_hill_m_s = [0.0, 2e4, 0.0]"));
+    assert_eq!(e.key, "deputy[0].velocity_hill_m_s", "{e}");
+    assert!(e.detail.contains("at most 10000 m/s"), "{e}");
 }

@@ -12,11 +12,14 @@ use super::{
 };
 use crate::astro::constants::{GM_EARTH, R_EARTH};
 use crate::astro::elements::ClassicalElements;
+use crate::astro::ellipsoid::radial_height;
+use crate::astro::hill::HillFrame;
 use crate::astro::rotation::Mrp;
 use crate::astro::time::parse_utc;
 use crate::dynamics::integrator::{Method, Tolerances};
 use crate::env::gravity::MAX_ZONAL_DEGREE;
 use crate::gnc::model::ActuationModel;
+use nalgebra::Vector3;
 
 /// Default relative tolerance of the adaptive integrators.
 pub const DEFAULT_RELATIVE_TOLERANCE: f64 = 1e-11;
@@ -40,6 +43,18 @@ pub const DEFAULT_MAX_TICKS: u64 = 10_000_000;
 /// The chief's apoapsis must be inside the Earth's Hill sphere (about
 /// 1.5 million km): beyond it the Sun, not the Earth, holds the orbit.
 const MAX_APOAPSIS_M: f64 = 1.5e9;
+
+/// The largest initial relative speed of a deputy, m/s: formations drift
+/// at mm/s to m/s; 10 km/s is another orbit crossing the chief's.
+pub const MAX_RELATIVE_SPEED_M_S: f64 = 1e4;
+
+/// The chief's initial position and two-body Hill frame (to place the
+/// deputies against the ground; none if the elements have no state).
+fn initial_hill_frame(elements: &ClassicalElements) -> Option<(Vector3<f64>, HillFrame)> {
+    let (r, v) = elements.to_cartesian(GM_EARTH).ok()?;
+    let gravity = -GM_EARTH / r.norm().powi(3) * r;
+    Some((r, HillFrame::new(&r, &v, &gravity, &Vector3::zeros())?))
+}
 
 /// Check a parsed file; `source` names it in error messages.
 pub fn validate(file: ScenarioFile, source: &str) -> Result<Scenario, ScenarioError> {
@@ -140,10 +155,30 @@ pub fn validate(file: ScenarioFile, source: &str) -> Result<Scenario, ScenarioEr
             control,
         });
     }
-    // The initial separations against the keep-out and the range limit.
+    // The initial separations against the keep-out and the range limit,
+    // the deputies above the ground and at formation speeds.
+    let chief_frame = initial_hill_frame(&chief.elements);
     for (i, d) in deputies.iter().enumerate() {
         let key = format!("deputy[{i}].position_hill_m");
         let range = d.position_hill_m.norm();
+        if let Some((r, hill)) = &chief_frame {
+            let (dr, _) = hill.relative_from_hill(&d.position_hill_m, &Vector3::zeros());
+            let height = radial_height(&(r + dr));
+            if height <= 0.0 {
+                return Err(
+                    c.error(&key, format!("the deputy starts {:.3} km below the Earth's surface", -height / 1e3))
+                );
+            }
+        }
+        let speed = d.velocity_hill_m_s.norm();
+        if speed > MAX_RELATIVE_SPEED_M_S {
+            return Err(c.error(
+                &format!("deputy[{i}].velocity_hill_m_s"),
+                format!(
+                    "got {speed:.3e} m/s, expected a relative speed of at most {MAX_RELATIVE_SPEED_M_S} m/s (a formation, not a crossing orbit)"
+                ),
+            ));
+        }
         if range > safety.max_range_m {
             return Err(c.error(
                 &key,

@@ -189,8 +189,12 @@ impl ControlMetrics {
     }
 
     /// The time from which both errors stayed inside their bands (0 if they
-    /// always were; `None` if they were outside at the last tick).
+    /// always were; `None` if they were outside at the last tick, or there
+    /// was no tick).
     fn settling_time(&self) -> Option<f64> {
+        if self.ticks == 0 {
+            return None;
+        }
         match self.last_outside {
             None => Some(0.0),
             Some(t) if t >= self.last_tick => None,

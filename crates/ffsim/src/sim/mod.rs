@@ -14,6 +14,7 @@
 //! - [`snapshot`], [`trajectory`], [`summary`], [`output`]: what is recorded
 //!   and how it is written (the summary built by `report`).
 
+mod closest;
 pub mod metrics;
 pub mod output;
 pub mod preflight;
@@ -40,7 +41,7 @@ use crate::gnc::control::GainFailure;
 use crate::gnc::{FswError, FswSetupError};
 use crate::scenario::ScenarioError;
 use metrics::MetricsError;
-use safety::Divergence;
+use safety::{BelowSurface, Divergence, SafetyStop};
 use std::path::{Path, PathBuf};
 
 /// Why a run could not start or could not write its outputs. (What ends a
@@ -117,9 +118,16 @@ pub enum StopReason {
         #[source]
         source: IntegrationError,
     },
+    /// More integrator steps between two outputs than
+    /// `safety.max_steps_per_output`.
+    #[error("integration stopped at t = {time_s:.6} s: {steps} steps since the last output, the limit safety.max_steps_per_output (the solution is diverging or stiff; raise the limit if it is neither)")]
+    StepLimit { time_s: f64, steps: u64 },
     /// A spacecraft beyond a safety limit.
     #[error(transparent)]
     Divergence(Divergence),
+    /// A spacecraft below the Earth's surface.
+    #[error(transparent)]
+    BelowSurface(BelowSurface),
     /// A deputy's flight software produced no command.
     #[error("{deputy}: {source}")]
     FlightSoftware {
@@ -157,6 +165,15 @@ pub enum StopReason {
     Timeout { time_s: f64, limit_s: f64 },
 }
 
+impl From<SafetyStop> for StopReason {
+    fn from(stop: SafetyStop) -> Self {
+        match stop {
+            SafetyStop::Divergence(d) => Self::Divergence(d),
+            SafetyStop::BelowSurface(b) => Self::BelowSurface(b),
+        }
+    }
+}
+
 impl StopReason {
     /// From an integration error at `time_s` (an interrupt or a deadline
     /// inside a step is that, not a failure).
@@ -164,6 +181,7 @@ impl StopReason {
         match source {
             IntegrationError::Interrupted { .. } => Self::Interrupted { time_s },
             IntegrationError::Deadline { .. } => Self::Timeout { time_s, limit_s: wall_limit_s.unwrap_or(f64::NAN) },
+            IntegrationError::StepLimit { steps, .. } => Self::StepLimit { time_s, steps },
             source => Self::Integration { time_s, source },
         }
     }
@@ -171,8 +189,9 @@ impl StopReason {
     /// Its kind, as in `summary.json`'s `stop.kind`.
     pub fn kind(&self) -> &'static str {
         match self {
-            Self::Integration { .. } => "integration",
+            Self::Integration { .. } | Self::StepLimit { .. } => "integration",
             Self::Divergence(_) => "divergence",
+            Self::BelowSurface(_) => "below_surface",
             Self::FlightSoftware { .. } => "flight_software",
             Self::GainFailure { .. } => "gain_failure",
             Self::Metrics { .. } => "metrics",

@@ -29,6 +29,7 @@
 //!   out the truth's perturbations (J2 and beyond move a relative orbit's
 //!   shape by parts in 10³ over a day): an estimate, documented.
 
+use super::closest::{hermite, PathSample, EIGHTHS};
 use super::setup::build;
 use super::SimError;
 use crate::astro::propagation::propagate_two_body;
@@ -39,7 +40,6 @@ use crate::gnc::model::chief::ChiefState;
 use crate::gnc::{FlightSoftware, FlightSoftwareConfig};
 use crate::scenario::{Scenario, ScenarioError};
 use crate::sensors::{IdealSensors, Sensors};
-use nalgebra::Vector3;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Above this fraction of the Nyquist rate π/P the run is warned about.
@@ -185,26 +185,6 @@ pub fn preflight_with(scenario: &Scenario, interrupt: Option<&AtomicBool>) -> Re
     Ok(out)
 }
 
-/// The target paths against the keep-out radius (module documentation).
-/// The target sample of one deputy at one time: ρ_T and ρ̇_T (Hill axes).
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct Sample {
-    t: f64,
-    position: Vector3<f64>,
-    velocity: Vector3<f64>,
-}
-
-/// ρ at fraction `s` of the segment from `a` to `b` by cubic Hermite
-/// interpolation of the samples' positions and rotating-frame velocities.
-fn hermite(a: &Sample, b: &Sample, s: f64) -> Vector3<f64> {
-    let h = b.t - a.t;
-    let (s2, s3) = (s * s, s * s * s);
-    a.position * (2.0 * s3 - 3.0 * s2 + 1.0)
-        + a.velocity * (h * (s3 - 2.0 * s2 + s))
-        + b.position * (-2.0 * s3 + 3.0 * s2)
-        + b.velocity * (h * (s3 - s2))
-}
-
 /// The sample times: `k·step` up to `end`, merged in order with the events
 /// (each also flagged: a target may jump there, so it is not interpolated
 /// across), generated as they are needed.
@@ -236,6 +216,7 @@ fn sample_times(step: f64, end: f64, mut events: Vec<f64>) -> impl Iterator<Item
 }
 
 /// `guidance`: each controlled deputy's, in order, started at t = 0.
+/// The target paths against the keep-out radius (module documentation).
 fn keep_out(
     scenario: &Scenario,
     chief: &SpacecraftTruth,
@@ -276,8 +257,8 @@ fn keep_out(
     let step = scenario.control_period_s.max(period / KEEP_OUT_SAMPLES_PER_ORBIT).min(end.max(f64::MIN_POSITIVE));
     let events: Vec<f64> =
         controlled.iter().flat_map(|(_, _, c)| c.guidance.events().into_iter().map(|e| e.time_s)).collect();
-    let mut previous: Vec<Option<Sample>> = vec![None; controlled.len()];
-    let mut current: Vec<Sample> = Vec::with_capacity(controlled.len());
+    let mut previous: Vec<Option<PathSample>> = vec![None; controlled.len()];
+    let mut current: Vec<PathSample> = Vec::with_capacity(controlled.len());
     let refuse = |index: usize, detail: String| {
         SimError::Scenario(ScenarioError::new(
             &scenario.source,
@@ -302,11 +283,11 @@ fn keep_out(
             let target = g
                 .translation(t, &chief_t)
                 .map_err(|e| refuse(*index, format!("the target cannot be evaluated at t = {t:.1} s: {e}")))?;
-            current.push(Sample { t, position: target.position, velocity: target.velocity });
+            current.push(PathSample { t, position: target.position, velocity: target.velocity });
         }
         // The closest approach on the segment since the last sample (by
         // interpolation, not across an event where a target may jump).
-        let fractions: &[f64] = if at_event { &[1.0] } else { &[0.125, 0.25, 0.375, 0.5, 0.625, 0.75, 0.875, 1.0] };
+        let fractions: &[f64] = if at_event { &[1.0] } else { &EIGHTHS };
         for &f in fractions {
             let at = |k: usize| match previous[k] {
                 Some(p) if f < 1.0 => hermite(&p, &current[k], f),
@@ -348,19 +329,10 @@ fn keep_out(
 mod tests {
     use super::*;
 
-    /// Hermite interpolation is exact for a cubic path; the sample times
-    /// merge the events in order, flagged, without listing ahead.
+    /// The sample times merge the events in order, flagged, without
+    /// listing ahead.
     #[test]
-    fn interpolation_and_sample_times() {
-        let path = |t: f64| Vector3::new(t * t * t - t, 2.0 * t, 1.0);
-        let speed = |t: f64| Vector3::new(3.0 * t * t - 1.0, 2.0, 0.0);
-        let (a, b) = (
-            Sample { t: 1.0, position: path(1.0), velocity: speed(1.0) },
-            Sample { t: 3.0, position: path(3.0), velocity: speed(3.0) },
-        );
-        for s in [0.0, 0.3, 0.5, 1.0] {
-            assert!((hermite(&a, &b, s) - path(1.0 + 2.0 * s)).norm() < 1e-12);
-        }
+    fn sample_times_merge_the_events() {
         let times: Vec<(f64, bool)> = sample_times(2.0, 7.0, vec![3.0, 4.0, 9.0]).collect();
         assert_eq!(times, vec![(0.0, false), (2.0, false), (3.0, true), (4.0, true), (6.0, false), (7.0, false)]);
         assert_eq!(sample_times(1e-3, 1e12, vec![]).take(3).count(), 3);

@@ -5,8 +5,9 @@
 //!    first on every force or torque model's own discontinuity before it);
 //!    the wrench each deputy's actuators apply is held over the interval and
 //!    counted by its metrics for the time actually flown;
-//! 2. check the safety limits (rate, range: a divergence stops the run) and
-//!    the keep-out zone (entries are events);
+//! 2. check the safety limits (rate, range: a divergence stops the run; so
+//!    does a spacecraft below the Earth's surface) and the keep-out zone
+//!    over the interval just flown (entries are events);
 //! 3. at an actuator edge, switch to the schedule's next segment;
 //! 4. at a tick, for every controlled deputy: sensors sample the truth,
 //!    the flight software ticks on the measurements, the actuators schedule
@@ -14,14 +15,15 @@
 //!    edges), the metrics take the truth against the target;
 //! 5. at an output, record a row.
 //!
-//! The run stops cleanly — every row written so far kept — on a numerical
+//! The run stops cleanly — every row written so far kept, and a last row
+//! written at the stop — on a numerical
 //! failure, a divergence, a failed gain update when the scenario says so,
 //! an interrupt (Ctrl-C: the flag of [`RunOptions`]) or `safety.max_wall_s`.
 
 use super::metrics::ControlMetrics;
 use super::preflight::{LoopCheck, Preflight};
 use super::ranges::RangeTracker;
-use super::safety::{Divergence, KeepOutViolation, SafetyMonitor};
+use super::safety::{KeepOutViolation, SafetyMonitor, SafetyStop};
 use super::setup::build;
 use super::snapshot::Snapshot;
 use super::summary::{EventSummary, IntegratorSummary};
@@ -271,7 +273,7 @@ impl Simulation {
     }
 
     /// The limits and the keep-out at the current state.
-    fn check_safety(&mut self) -> Result<(), Divergence> {
+    fn check_safety(&mut self) -> Result<(), SafetyStop> {
         self.read_truths();
         let events = &mut self.events;
         self.safety.check(self.t, &self.truths, &mut |v| events.push(RunEvent::KeepOut(v)))
@@ -382,6 +384,7 @@ pub(super) fn run_loop(
     let mut tracker = RangeTracker::default();
     let mut stop: Option<StopReason> = None;
     let mut rows = 0;
+    let mut last_row_s = f64::NAN;
     while let Some(b) = sim.timeline.next_boundary() {
         // The force and torque models' own discontinuities before it.
         sim.switches.clear();
@@ -404,8 +407,8 @@ pub(super) fn run_loop(
             stop = Some(StopReason::from_integration(e, sim.t, scenario.safety.max_wall_s));
             break;
         }
-        if let Err(d) = sim.check_safety() {
-            stop = Some(StopReason::Divergence(d));
+        if let Err(s) = sim.check_safety() {
+            stop = Some(s.into());
             break;
         }
         if b.edge {
@@ -425,6 +428,7 @@ pub(super) fn run_loop(
                 Ok(snapshot) => {
                     record(&snapshot)?;
                     rows += 1;
+                    last_row_s = sim.t;
                     tracker.update(snapshot);
                 }
                 Err(source) => {
@@ -447,6 +451,15 @@ pub(super) fn run_loop(
         if deadline.is_some_and(|d| Instant::now() >= d) && sim.timeline.peek_time().is_some() {
             stop = Some(StopReason::Timeout { time_s: sim.t, limit_s: scenario.safety.max_wall_s.unwrap_or(0.0) });
             break;
+        }
+    }
+    // A run that stopped ends with a row at the stop: its summary's final
+    // state is where it stopped (unless the state cannot be recorded).
+    if stop.is_some() && last_row_s != sim.t {
+        if let Ok(snapshot) = sim.snapshot() {
+            record(&snapshot)?;
+            rows += 1;
+            tracker.update(snapshot);
         }
     }
     Ok(Outcome { tracker, rows, stop })

@@ -111,29 +111,60 @@ fn same_scenario_same_output() {
     assert_eq!(collect(), collect());
 }
 
+/// A numerical stop (here the step limit per output) keeps the rows
+/// written and ends with a row at the stop, the summary's final state.
 #[test]
-fn numerical_failure_keeps_rows_and_reports_the_time() {
-    // A second deputy placed at the Earth's centre (to rounding): its gravity is
-    // singular, the adaptive step collapses and the run must stop, not hang.
-    let r_chief = 7000e3 * (1.0 - 0.05 * 0.05) / (1.0 + 0.05 * 40f64.to_radians().cos());
+fn a_numerical_stop_keeps_rows_and_writes_the_stop_state() {
     let s = scenario(|f| {
-        let mut doomed = DeputySection::at([-r_chief, 0.0, 0.0], [0.0; 3]);
-        doomed.name = Some("doomed".into());
-        f.deputies.push(doomed);
-        f.safety.max_range_m = Some(1e8);
+        f.integrator.relative_tolerance = Some(1e-13);
+        f.safety.max_steps_per_output = Some(3);
     });
     let dir = std::env::temp_dir().join(format!("ffsim-sim-failure-{}", std::process::id()));
     let summary = write(&s, &dir).unwrap();
     assert_eq!(summary.status, RunStatus::Failed);
     let error = summary.error.clone().unwrap();
-    assert!(error.contains("underflow") && error.contains("t = 0"), "{error}");
-    assert_eq!(summary.output_rows, 1);
+    assert!(error.contains("safety.max_steps_per_output"), "{error}");
+    let stop = summary.stop.as_ref().unwrap();
+    assert_eq!(stop.kind, "integration");
+    assert!(stop.time_s > 0.0 && stop.time_s < 600.0, "{stop:?}");
+    assert_eq!(summary.output_rows, 2, "t = 0 and the stop");
     let csv = std::fs::read_to_string(dir.join("trajectory.csv")).unwrap();
-    assert_eq!(csv.lines().count(), 2, "header and the t = 0 row");
+    assert_eq!(csv.lines().count(), 3, "header, t = 0 and the stop");
+    let last: Vec<f64> = csv.lines().last().unwrap().split(',').map(|x| x.parse().unwrap()).collect();
+    assert_eq!(last[0], stop.time_s);
+    let d = &summary.deputies[0];
+    let hill = Vector3::from(d.final_position_hill_m);
+    assert_eq!(hill.norm(), d.final_range_m);
+    assert!((d.final_range_m - d.initial_range_m).abs() > 0.0, "the final state is the stop's, not t = 0");
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
     assert_eq!(json["status"], "failed");
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// A deputy that falls to the ground stops the run there, with its rows.
+#[test]
+fn a_deputy_under_the_ground_stops_the_run() {
+    // The chief is 552 km up at t = 0; the deputy 30 km up, 522 km below
+    // it, moving with the Hill frame: too slow for its height, it falls.
+    let s = scenario(|f| {
+        let r = 7000e3 * (1.0 - 0.05 * 0.05) / (1.0 + 0.05 * 40f64.to_radians().cos());
+        let latitude = (51.6f64.to_radians().sin() * 70f64.to_radians().sin()).asin();
+        let (a, b) = (6_378_136.3, 6_356_751.6);
+        let ground = a * b / (b * b * latitude.cos().powi(2) + a * a * latitude.sin().powi(2)).sqrt();
+        let mut falling = DeputySection::at([-(r - ground - 30e3), 0.0, 0.0], [0.0; 3]);
+        falling.name = Some("falling".into());
+        f.deputies.push(falling);
+        f.safety.max_range_m = Some(1e7);
+        f.output_interval_s = 60.0;
+    });
+    let summary = run(&s, |_| Ok(())).unwrap();
+    assert_eq!(summary.status, RunStatus::Failed);
+    let stop = summary.stop.as_ref().unwrap();
+    assert_eq!(stop.kind, "below_surface");
+    let error = summary.error.clone().unwrap();
+    assert!(error.starts_with("falling is ") && error.contains("below the Earth's surface"), "{error}");
+    assert!(stop.time_s > 60.0 && stop.time_s < 1800.0, "{stop:?}");
 }
 
 #[test]
