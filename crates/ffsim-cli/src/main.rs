@@ -5,7 +5,7 @@ mod progress;
 
 use clap::{Parser, Subcommand};
 use ffsim::scenario::Scenario;
-use ffsim::sim::{preflight, run_to_directory, RunOptions, RunStatus};
+use ffsim::sim::{preflight, preflight_with, run_to_directory, RunOptions, RunStatus};
 use std::io::{self, BufWriter, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -75,8 +75,13 @@ fn run(path: Option<PathBuf>, out: Option<PathBuf>) -> ExitCode {
     };
     // The checks that need the models first: a refused scenario writes
     // nothing, and the warnings come before a long run, not after it.
-    let checks = match preflight(&scenario) {
+    let interrupt = interrupt::install();
+    let checks = match preflight_with(&scenario, Some(&interrupt)) {
         Ok(checks) => checks,
+        Err(ffsim::sim::SimError::Interrupted) => {
+            eprintln!("error: interrupted during the checks before the run (nothing written)");
+            return ExitCode::from(EXIT_INTERRUPTED);
+        }
         Err(e) => {
             eprintln!("error: {e}");
             return ExitCode::FAILURE;
@@ -86,7 +91,7 @@ fn run(path: Option<PathBuf>, out: Option<PathBuf>) -> ExitCode {
         eprintln!("warning: {w}");
     }
     let directory = out.unwrap_or_else(|| PathBuf::from("out").join(&scenario.name));
-    let options = RunOptions { interrupt: Some(interrupt::install()) };
+    let options = RunOptions { interrupt: Some(interrupt) };
     let mut display = progress::Display::new();
     let result = run_to_directory(&scenario, &directory, &options, &mut |p| display.update(p));
     display.finish();
@@ -136,6 +141,11 @@ fn validate(path: PathBuf) -> ExitCode {
                 scenario.deputies.len(),
                 scenario.duration_s
             ));
+            for (deputy, check) in scenario.deputies.iter().zip(checks.loops.iter().skip(1)) {
+                if let Some(check) = check {
+                    say(&format!("  {}: {}\n", deputy.name, check.describe()));
+                }
+            }
             ExitCode::SUCCESS
         }
         Err(e) => {

@@ -1,7 +1,7 @@
 //! The `ffsim` binary end to end: good and malformed scenarios, `eval`.
 
 use std::io::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 
 fn ffsim(args: &[&str], stdin: Option<&str>) -> Output {
@@ -149,6 +149,15 @@ fn validate_checks_without_running() {
     let output = ffsim(&["validate", file.to_str().unwrap()], None);
     assert_eq!(output.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&output.stderr).contains("scenario.toml: duration_s: got -600"));
+    // A controlled deputy's initial loop, as the shipped sample mission has it.
+    let shipped = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/leo-formation-keeping.toml");
+    let output = ffsim(&["validate", shipped.to_str().unwrap()], None);
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert!(output.status.success() && stdout.contains("valid (1 deputies, 86400 s)"), "{stdout}");
+    assert!(
+        stdout.contains("deputy1: initial loop: fastest mode 0.707 rad/s (attitude 0.707, translation 0.083), 22.5% of the Nyquist rate"),
+        "{stdout}"
+    );
 }
 
 /// `ffsim run … | head`: the reader goes away, the run still ends cleanly

@@ -8,7 +8,7 @@ mod common;
 
 use common::*;
 use ffsim::scenario::presets::Preset;
-use ffsim::scenario::schema::{DeputySection, ScenarioFile};
+use ffsim::scenario::schema::{DeputySection, DesignKind, ScenarioFile, TranslationKind, TranslationSection};
 use ffsim::scenario::validate;
 use ffsim::sim::{run, run_with, RunOptions, RunStatus, SimError};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -244,4 +244,97 @@ fn a_critically_damped_loop_diverges_at_its_limit() {
     let (status, loops, error) = outcome(1.1);
     assert!(loops.sampled_radius > 1.0, "{loops:?}");
     assert!(status == RunStatus::Failed || error > 0.1, "{status:?} {error}");
+}
+
+/// The bandwidth check closes the flight software's gain on the truth's
+/// plant: a flight software that believes the deputy 100 times heavier in
+/// rotation than it is designs an attitude gain it thinks slow (its fastest
+/// mode on its own model is the 0.083 rad/s translation loop); on the true
+/// inertia that gain makes a 4.0 rad/s loop, unstable sampled every second
+/// (radius 3.06) — refused with both estimates, and when allowed it
+/// diverges within seconds. With the right inertia there is one estimate.
+#[test]
+fn the_bandwidth_check_is_made_on_the_truths_plant() {
+    let believing = |scale: f64, allow: bool| {
+        preset_file(Preset::FormationKeeping, |f| {
+            f.duration_s = 600.0;
+            let truth = f.deputies[0].spacecraft.clone().unwrap_or(f.chief.spacecraft.clone()).inertia_kg_m2;
+            let believed: Vec<Vec<f64>> = truth.iter().map(|row| row.iter().map(|v| v * scale).collect()).collect();
+            control(f, 0).model.inertia_kg_m2 = Some(believed);
+            control(f, 0).allow_fast_loop = allow;
+        })
+    };
+    let scenario = validate(believing(100.0, false), "wrong.toml").unwrap();
+    let text = match ffsim::sim::preflight(&scenario) {
+        Err(SimError::Scenario(e)) => e.to_string(),
+        other => panic!("expected a refusal, got {other:?}"),
+    };
+    assert!(text.contains("fastest mode at 4.02") && text.contains("spectral radius of 3.06"), "{text}");
+    assert!(text.contains("on the truth's plant; on the flight software's own model"), "{text}");
+    assert!(text.contains("the fastest mode is at 0.083 rad/s, radius 0.990"), "{text}");
+    let summary = run(&validate(believing(100.0, true), "wrong.toml").unwrap(), |_| Ok(())).unwrap();
+    assert_eq!(summary.stop.as_ref().map(|s| s.kind), Some("divergence"), "{:?}", summary.error);
+    assert!(summary.simulated_s < 60.0, "{}", summary.simulated_s);
+    let check = ffsim::sim::preflight(&validate(believing(1.0, false), "right.toml").unwrap()).unwrap();
+    let check = check.loops[1].unwrap();
+    assert!(check.model_rates.is_none() && (check.rates.unwrap().fastest - 0.707).abs() < 1e-3, "{check:?}");
+}
+
+/// The target paths are evaluated whole before the run: an attitude target
+/// that becomes undefined after the start (pointing at the chief from a
+/// cross-track hold point, reached by a reconfiguration) and a target
+/// beyond `safety.max_range_m` are refused with their keys.
+#[test]
+fn targets_undefined_or_out_of_range_later_are_refused() {
+    let reconfigured = |translation: TranslationSection| {
+        let scenario = preset(Preset::OrbitalReconfiguration, |f| {
+            f.deputies[0].guidance.as_mut().unwrap().reconfiguration.as_mut().unwrap().translation = translation;
+        });
+        match ffsim::sim::preflight(&scenario) {
+            Err(SimError::Scenario(e)) => e,
+            other => panic!("expected a refusal, got {other:?}"),
+        }
+    };
+    let hold = |position: [f64; 3]| TranslationSection {
+        kind: TranslationKind::Hold,
+        position_hill_m: Some(position.to_vec()),
+        along_track_m: None,
+        ex_m: None,
+        ey_m: None,
+        ix_m: None,
+        iy_m: None,
+    };
+    let e = reconfigured(hold([0.0, 0.0, 100.0]));
+    assert_eq!(e.key, "deputy[0].guidance.attitude", "{e}");
+    assert!(e.detail.contains("along the orbit normal") && e.detail.contains("t = 9500.0 s"), "{e}");
+    let e = reconfigured(hold([0.0, -2e5, 0.0]));
+    assert_eq!(e.key, "deputy[0].guidance.translation", "{e}");
+    assert!(e.detail.contains("beyond safety.max_range_m = 100000 m"), "{e}");
+}
+
+/// Settings that do nothing the writer meant are warned about before the
+/// run: statistics after the end, a reconfiguration after the end,
+/// `update_every` with the constant LQR gain, one tick in the whole run.
+#[test]
+fn settings_without_effect_are_warned_about() {
+    let scenario = preset(Preset::OrbitalReconfiguration, |f| {
+        f.duration_s = 3000.0;
+        control(f, 0).design = DesignKind::Lqr;
+        control(f, 0).update_every = Some(5);
+    });
+    let warnings = ffsim::sim::preflight(&scenario).unwrap().warnings;
+    let has = |text: &str| warnings.iter().any(|w| w.contains(text));
+    assert!(has("settling_time_s = 3600 s is not before the end of the run (3000 s)"), "{warnings:?}");
+    assert!(has("at t = 3600 s, after the end of the run (3000 s)"), "{warnings:?}");
+    assert!(has("update_every = 5 has no effect with design = \"lqr\""), "{warnings:?}");
+    let scenario = preset(Preset::Pair, |_| {});
+    assert!(ffsim::sim::preflight(&scenario).unwrap().warnings.is_empty());
+    let scenario = preset(Preset::FormationKeeping, |f| {
+        f.duration_s = 10.0;
+        f.output_interval_s = 10.0;
+        f.control_period_s = Some(20.0);
+        control(f, 0).allow_fast_loop = true;
+    });
+    let warnings = ffsim::sim::preflight(&scenario).unwrap().warnings;
+    assert!(warnings.iter().any(|w| w.contains("control_period_s = 20 s is not shorter than the run")), "{warnings:?}");
 }

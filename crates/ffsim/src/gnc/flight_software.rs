@@ -32,7 +32,7 @@ use super::model::target::TargetState;
 use super::nav::{Knowledge, NavError};
 use crate::astro::rotation::{Dcm, Mrp};
 use crate::event_log::{Event, EventLog};
-use nalgebra::DVector;
+use nalgebra::{DMatrix, DVector};
 use std::time::Instant;
 
 /// The flight software could not be built.
@@ -256,11 +256,26 @@ impl FlightSoftware {
     /// use, or the one waiting a tick with `delay`; `None` before a good
     /// gain).
     pub fn loop_rates(&self) -> Option<LoopRates> {
+        self.loop_rates_with(self.controller.latest_gain()?)
+    }
+
+    /// The latest gain designed (as in [`Self::loop_rates`]).
+    pub fn latest_gain(&self) -> Option<&DMatrix<f64>> {
+        self.controller.latest_gain()
+    }
+
+    /// The closed-loop rates of `gain` (another flight software's, of the
+    /// same order and inputs) on the system this one designed on: to close
+    /// a gain on another model of the plant, e.g. the truth's. `None` for a
+    /// gain of another shape.
+    pub fn loop_rates_with(&self, gain: &DMatrix<f64>) -> Option<LoopRates> {
         let c = &self.controller;
-        let k = c.latest_gain()?;
         let system = c.design_system();
+        if gain.shape() != (system.b.ncols(), system.a.nrows()) {
+            return None;
+        }
         let (translation, attitude) = c.loop_rows();
-        Some(loop_rates(&system.a, &system.b, k, self.period_s, &translation, &attitude))
+        Some(loop_rates(&system.a, &system.b, gain, self.period_s, &translation, &attitude))
     }
 
     /// Its guidance (with the state of its targets).

@@ -229,6 +229,11 @@ fn safety_defaults_and_checks() {
     assert!(e.detail.contains("max_range_m"), "{e}");
     let e = error_of(&format!("{MINIMAL}[deputy.attitude]\nangular_velocity_deg_s = [90.0, 0.0, 0.0]\n"));
     assert_eq!(e.key, "deputy[0].attitude.angular_velocity_deg_s", "{e}");
+    let e = error_of(&edited(
+        "[chief.spacecraft]",
+        "[chief.attitude]\nangular_velocity_deg_s = [0.0, 0.0, 60.0]\n[chief.spacecraft]",
+    ));
+    assert_eq!(e.key, "chief.attitude.angular_velocity_deg_s", "{e}");
     // Under the ground (the chief is at perigee, 552 km up over the
     // equator), or on another orbit.
     let far = |position: &str| {

@@ -98,6 +98,7 @@ pub fn validate(file: ScenarioFile, source: &str) -> Result<Scenario, ScenarioEr
         spacecraft: chief_spacecraft.clone(),
         attitude: attitude(&c, "chief.attitude", &file.chief.attitude)?,
     };
+    rate_within(&c, "chief.attitude.angular_velocity_deg_s", &chief.attitude, &safety)?;
 
     let mut deputies: Vec<Deputy> = Vec::with_capacity(file.deputies.len());
     for (index, raw) in file.deputies.iter().enumerate() {
@@ -114,17 +115,7 @@ pub fn validate(file: ScenarioFile, source: &str) -> Result<Scenario, ScenarioEr
             None => chief_spacecraft.clone(),
         };
         let attitude = attitude(&c, &key("attitude"), &raw.attitude)?;
-        let rate = attitude.angular_velocity_body.norm();
-        if rate > safety.max_angular_rate_rad_s {
-            return Err(c.error(
-                &key("attitude.angular_velocity_deg_s"),
-                format!(
-                    "{:.3} deg/s is above safety.max_angular_rate_rad_s ({} rad/s): the run would stop at once",
-                    rate.to_degrees(),
-                    safety.max_angular_rate_rad_s
-                ),
-            ));
-        }
+        rate_within(&c, &key("attitude.angular_velocity_deg_s"), &attitude, &safety)?;
         let actuation = ActuationModel::ideal_wrench();
         let control = match &raw.control {
             Some(control) => Some(super::control::deputy_control(
@@ -227,6 +218,23 @@ pub fn validate(file: ScenarioFile, source: &str) -> Result<Scenario, ScenarioEr
         control_period_s,
         safety,
     })
+}
+
+/// An initial rate within `safety.max_angular_rate_rad_s` (the rate given,
+/// against the reference frame: the orbit's rate, 10⁻³ rad/s, is left out).
+fn rate_within(c: &Checker, key: &str, attitude: &InitialAttitude, safety: &Safety) -> Result<(), ScenarioError> {
+    let rate = attitude.angular_velocity_body.norm();
+    if rate > safety.max_angular_rate_rad_s {
+        return Err(c.error(
+            key,
+            format!(
+                "{:.3} deg/s is above safety.max_angular_rate_rad_s ({} rad/s): the run would stop at once",
+                rate.to_degrees(),
+                safety.max_angular_rate_rad_s
+            ),
+        ));
+    }
+    Ok(())
 }
 
 fn safety(c: &Checker, s: &SafetySection) -> Result<Safety, ScenarioError> {

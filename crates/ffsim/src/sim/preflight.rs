@@ -30,15 +30,17 @@
 //!   shape by parts in 10³ over a day): an estimate, documented.
 
 use super::closest::{hermite, PathSample, EIGHTHS};
-use super::setup::build;
+use super::setup::{build, gravity_model};
 use super::SimError;
+use crate::astro::constants::R_EARTH;
 use crate::astro::propagation::propagate_two_body;
 use crate::dynamics::formation::SpacecraftTruth;
-use crate::gnc::control::LoopRates;
-use crate::gnc::guidance::Guidance;
-use crate::gnc::model::chief::ChiefState;
-use crate::gnc::{FlightSoftware, FlightSoftwareConfig};
-use crate::scenario::{Scenario, ScenarioError};
+use crate::env::gravity::EGM96_ZONALS;
+use crate::gnc::control::{Design, LoopRates};
+use crate::gnc::guidance::{Guidance, GuidanceError};
+use crate::gnc::model::chief::{ChiefGravity, ChiefState};
+use crate::gnc::{FlightSoftware, FlightSoftwareConfig, FswError};
+use crate::scenario::{Deputy, GravityModel, Scenario, ScenarioError};
 use crate::sensors::{IdealSensors, Sensors};
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -47,6 +49,9 @@ pub const WARN_FRACTION: f64 = 0.25;
 /// Above this fraction of π/P (|λ|P > 2) the run is refused unless
 /// `allow_fast_loop`, as it is when the sampled loop is unstable.
 pub const REFUSE_FRACTION: f64 = 2.0 / std::f64::consts::PI;
+/// The relative difference from which the loop on the flight software's own
+/// model is reported beside the loop on the truth's plant.
+pub const MODEL_DIFFERENCE: f64 = 1e-3;
 /// At most this many samples of a target path per orbit of the chief (and
 /// not more than one per tick).
 pub const KEEP_OUT_SAMPLES_PER_ORBIT: f64 = 500.0;
@@ -59,8 +64,13 @@ pub const KEEP_OUT_MAX_PROPAGATION_STEPS: u64 = 10_000_000;
 /// One deputy's loop against its control period.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LoopCheck {
-    /// The rates of the initial gain (`None`: no gain could be designed).
+    /// The rates of the initial gain on the truth's plant (`None`: no gain
+    /// could be designed).
     pub rates: Option<LoopRates>,
+    /// The rates of the same gain on the flight software's own model of the
+    /// plant, when that differs from the truth's (mass, inertia, μ, J2,
+    /// actuation).
+    pub model_rates: Option<LoopRates>,
     pub period_s: f64,
 }
 
@@ -68,6 +78,29 @@ impl LoopCheck {
     /// Fastest |λ|·P/π.
     pub fn fraction_of_nyquist(&self) -> Option<f64> {
         self.rates.map(|r| r.fastest * self.period_s / std::f64::consts::PI)
+    }
+
+    /// One line: the initial loop's rates against the tick.
+    pub fn describe(&self) -> String {
+        let (Some(r), Some(fraction)) = (self.rates, self.fraction_of_nyquist()) else {
+            return "no gain could be designed at the initial state".to_string();
+        };
+        let mut text = format!(
+            "initial loop: fastest mode {:.3} rad/s (attitude {:.3}, translation {:.3}), {:.1}% of the Nyquist rate for control_period_s = {} s, sampled-loop radius {:.3}",
+            r.fastest,
+            r.attitude,
+            r.translation,
+            100.0 * fraction,
+            self.period_s,
+            r.sampled_radius
+        );
+        if let Some(m) = self.model_rates {
+            text.push_str(&format!(
+                " (on the truth's plant; {:.3} rad/s on the flight software's own model)",
+                m.fastest
+            ));
+        }
+        text
     }
 
     /// The likely reason of a divergence seen in `loop_name` (`"attitude"`
@@ -117,6 +150,7 @@ pub fn preflight_with(scenario: &Scenario, interrupt: Option<&AtomicBool>) -> Re
     let chief = SpacecraftTruth::read(&y, 0);
     let mut out = Preflight { loops: vec![None], warnings: Vec::new() };
     let source = &scenario.source;
+    let source_name = source.as_str();
     // The probes' guidance, started at t = 0, for the keep-out check.
     let mut started = Vec::new();
     let mut measurements = Vec::new();
@@ -130,14 +164,48 @@ pub fn preflight_with(scenario: &Scenario, interrupt: Option<&AtomicBool>) -> Re
         let fsw = FlightSoftware::new(config)
             .map_err(|source| SimError::FlightSoftwareSetup { deputy: deputy.name.clone(), source })?;
         IdealSensors.sample(0.0, &chief, &SpacecraftTruth::read(&y, index + 1), &mut measurements);
-        let probe = fsw
-            .probe(0.0, &measurements)
-            .map_err(|source| SimError::FlightSoftware { deputy: deputy.name.clone(), source })?;
-        let rates = probe.loop_rates();
+        let probe = fsw.probe(0.0, &measurements).map_err(|source| match &source {
+            FswError::Guidance { source: g, .. } => SimError::Scenario(ScenarioError::new(
+                source_name,
+                guidance_key(index, g),
+                format!("the target cannot be evaluated at the initial state: {g}"),
+            )),
+            _ => SimError::FlightSoftware { deputy: deputy.name.clone(), source },
+        })?;
+        let model_rates = probe.loop_rates();
+        // The same gain on the truth's plant: what the loop will be.
+        let twin = truth_twin(scenario, deputy, config);
+        let (rates, model_rates) = if twin == *config {
+            (model_rates, None)
+        } else {
+            let truth_rates = probe.latest_gain().and_then(|k| {
+                let twin = FlightSoftware::new(&twin).ok()?.probe(0.0, &measurements).ok()?;
+                twin.loop_rates_with(k)
+            });
+            if truth_rates.is_none() && model_rates.is_some() {
+                out.warnings.push(format!(
+                    "{}: the gain could not be closed on the truth's plant: the bandwidth check is on the flight software's own model",
+                    deputy.name
+                ));
+                (model_rates, None)
+            } else {
+                // Reported apart only when the two differ to the eye (a
+                // model differing in μ or J2 alone moves the rates by parts
+                // in 10⁶).
+                let differ = match (truth_rates, model_rates) {
+                    (Some(t), Some(m)) => {
+                        (t.fastest - m.fastest).abs() > MODEL_DIFFERENCE * t.fastest
+                            || (t.sampled_radius - m.sampled_radius).abs() > MODEL_DIFFERENCE
+                    }
+                    _ => true,
+                };
+                (truth_rates, model_rates.filter(|_| differ))
+            }
+        };
         started.push(probe.guidance().clone());
-        let check = LoopCheck { rates, period_s: config.period_s };
+        let check = LoopCheck { rates, model_rates, period_s: config.period_s };
         if let (Some(r), Some(fraction)) = (rates, check.fraction_of_nyquist()) {
-            let described = format!(
+            let mut described = format!(
                 "the closed loop at the initial state has its fastest mode at {:.3} rad/s (attitude loop {:.3}, translation loop {:.3} rad/s): {:.1}% of the Nyquist rate π/P = {:.3} rad/s for control_period_s = {} s; sampled every {} s it has a spectral radius of {:.3}",
                 r.fastest,
                 r.attitude,
@@ -148,6 +216,12 @@ pub fn preflight_with(scenario: &Scenario, interrupt: Option<&AtomicBool>) -> Re
                 config.period_s,
                 r.sampled_radius
             );
+            if let Some(m) = model_rates {
+                described.push_str(&format!(
+                    " (on the truth's plant; on the flight software's own model of it, [deputy.control.model] and its actuation, the fastest mode is at {:.3} rad/s, radius {:.3})",
+                    m.fastest, m.sampled_radius
+                ));
+            }
             let unstable = r.sampled_radius.is_nan() || r.sampled_radius >= 1.0;
             let refused = fraction > REFUSE_FRACTION || unstable;
             if refused && !control.allow_fast_loop {
@@ -181,7 +255,8 @@ pub fn preflight_with(scenario: &Scenario, interrupt: Option<&AtomicBool>) -> Re
         }
         out.loops.push(Some(check));
     }
-    keep_out(scenario, &chief, started, interrupt, &mut out)?;
+    target_paths(scenario, &chief, started, interrupt, &mut out)?;
+    settings_warnings(scenario, &mut out.warnings);
     Ok(out)
 }
 
@@ -216,8 +291,72 @@ fn sample_times(step: f64, end: f64, mut events: Vec<f64>) -> impl Iterator<Item
 }
 
 /// `guidance`: each controlled deputy's, in order, started at t = 0.
-/// The target paths against the keep-out radius (module documentation).
-fn keep_out(
+/// `config` with its model of the plant replaced by the truth's, as far as
+/// the model's family can express it: μ of the truth's gravity and its J2
+/// (the higher zonals left out), the deputy's mass and inertia, its
+/// hardware's actuation.
+fn truth_twin(scenario: &Scenario, deputy: &Deputy, config: &FlightSoftwareConfig) -> FlightSoftwareConfig {
+    let mut twin = config.clone();
+    twin.constants.mu_m3_s2 = gravity_model(scenario.gravity).mu();
+    twin.constants.gravity = match scenario.gravity {
+        GravityModel::PointMass => ChiefGravity::Keplerian,
+        GravityModel::Zonal { .. } => ChiefGravity::J2 { j2: EGM96_ZONALS[0], radius: R_EARTH },
+    };
+    twin.constants.mass_kg = deputy.spacecraft.mass_kg;
+    twin.constants.inertia_kg_m2 = deputy.spacecraft.inertia_kg_m2;
+    twin.actuation = deputy.actuation.clone();
+    twin
+}
+
+/// The scenario key of a guidance error of deputy `index`.
+fn guidance_key(index: usize, e: &GuidanceError) -> String {
+    match e {
+        GuidanceError::RelativeOrbit(_) => format!("deputy[{index}].guidance.translation"),
+        GuidanceError::Attitude(_) => format!("deputy[{index}].guidance.attitude"),
+        _ => format!("deputy[{index}].guidance"),
+    }
+}
+
+/// Settings that do not stop a run but do not do what their writer likely
+/// meant: warnings.
+fn settings_warnings(scenario: &Scenario, warnings: &mut Vec<String>) {
+    let duration = scenario.duration_s;
+    for d in &scenario.deputies {
+        let Some(control) = &d.control else { continue };
+        let config = &control.flight_software;
+        if control.metrics.settling_time_s >= duration {
+            warnings.push(format!(
+                "{}: settling_time_s = {} s is not before the end of the run ({duration} s): no error statistics (NaN)",
+                d.name, control.metrics.settling_time_s
+            ));
+        }
+        if config.period_s >= duration {
+            warnings.push(format!(
+                "{}: control_period_s = {} s is not shorter than the run ({duration} s): one tick, at t = 0",
+                d.name, config.period_s
+            ));
+        }
+        if config.controller.design == Design::Lqr && config.controller.update_every != 1 {
+            warnings.push(format!(
+                "{}: update_every = {} has no effect with design = \"lqr\" (one constant gain)",
+                d.name, config.controller.update_every
+            ));
+        }
+        for e in config.guidance.events().iter().filter(|e| e.time_s > duration) {
+            warnings.push(format!(
+                "{}: {} at t = {} s, after the end of the run ({duration} s)",
+                d.name,
+                e.what.describe(),
+                e.time_s
+            ));
+        }
+    }
+}
+
+/// The target paths (module documentation): each evaluated whole (attitude
+/// too) at every sample, within `safety.max_range_m` of the chief, and
+/// against the keep-out radius.
+fn target_paths(
     scenario: &Scenario,
     chief: &SpacecraftTruth,
     mut guidance: Vec<Guidance>,
@@ -231,7 +370,7 @@ fn keep_out(
         .enumerate()
         .filter_map(|(i, d)| d.control.as_ref().map(|c| (i, d.name.as_str(), &c.flight_software)))
         .collect();
-    if controlled.is_empty() || radius <= 0.0 {
+    if controlled.is_empty() {
         return Ok(());
     }
     for g in &mut guidance {
@@ -266,6 +405,7 @@ fn keep_out(
             detail,
         ))
     };
+    let max_range = scenario.safety.max_range_m;
     for (count, (t, at_event)) in sample_times(step, end, events).enumerate() {
         if count % 1024 == 0 && interrupt.is_some_and(|f| f.load(Ordering::Relaxed)) {
             return Err(SimError::Interrupted);
@@ -280,9 +420,28 @@ fn keep_out(
                 return Ok(());
             };
             let chief_t = ChiefState { mu, position: r, velocity: v, gravity: config.constants.gravity };
-            let target = g
-                .translation(t, &chief_t)
-                .map_err(|e| refuse(*index, format!("the target cannot be evaluated at t = {t:.1} s: {e}")))?;
+            let Some(view) = chief_t.view() else {
+                out.warnings.push(format!(
+                    "{name}: the chief's propagated state has no Hill frame at t = {t:.1} s: the target path was checked up to there"
+                ));
+                return Ok(());
+            };
+            let target = g.evaluate(t, &view).map_err(|e| {
+                SimError::Scenario(ScenarioError::new(
+                    &scenario.source,
+                    guidance_key(*index, &e),
+                    format!("the target cannot be evaluated at t = {t:.1} s: {e}"),
+                ))
+            })?;
+            let range = target.position.norm();
+            if range > max_range {
+                return Err(refuse(
+                    *index,
+                    format!(
+                        "the target is {range:.3} m from the chief at t = {t:.1} s, beyond safety.max_range_m = {max_range} m: the run would stop there"
+                    ),
+                ));
+            }
             current.push(PathSample { t, position: target.position, velocity: target.velocity });
         }
         // The closest approach on the segment since the last sample (by

@@ -110,6 +110,7 @@ fn control_summary(d: &Controlled) -> ControlSummary {
                 translation_rad_s: r.translation,
                 fraction_of_nyquist: check.fraction_of_nyquist()?,
                 sampled_radius: r.sampled_radius,
+                model_fastest_rad_s: check.model_rates.map(|m| m.fastest),
             })
         }),
         wall_time_s: WallTime {

@@ -87,7 +87,8 @@ pub struct DeputySummary {
     pub control: Option<ControlSummary>,
 }
 
-/// The fastest closed-loop modes at the initial state, against the tick.
+/// The fastest closed-loop modes at the initial state, against the tick:
+/// the initial gain on the truth's plant.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct LoopSummary {
     pub fastest_rad_s: f64,
@@ -97,6 +98,9 @@ pub struct LoopSummary {
     pub fraction_of_nyquist: f64,
     /// The spectral radius of the loop sampled every P (< 1: converges).
     pub sampled_radius: f64,
+    /// The fastest mode of the same gain on the flight software's own model
+    /// of the plant, when that model differs from the truth's (null: same).
+    pub model_fastest_rad_s: Option<f64>,
 }
 
 /// Control performance of one deputy.
@@ -297,6 +301,11 @@ fn control_table(rows: &[(&String, &ControlSummary)]) -> String {
                 100.0 * l.fraction_of_nyquist,
                 l.sampled_radius
             ));
+            if let Some(m) = l.model_fastest_rad_s {
+                text.push_str(&format!(
+                    "    (on the truth's plant; {m:.3} rad/s on the flight software's own model of it)\n"
+                ));
+            }
         }
         let w = &c.wall_time_s;
         text.push_str(&format!(
