@@ -131,6 +131,10 @@ fn budgets_are_checked_before_the_run() {
     assert_eq!(e.key, "integrator.step_s");
     let e = refused(&|f| f.duration_s = 1e12);
     assert!(e.key == "output_interval_s", "{e}");
+    for scaling in [1e-4, 1e7] {
+        let e = refused(&|f| control(f, 0).scaling_time_s = Some(scaling));
+        assert_eq!(e.key, "deputy[0].control.scaling_time_s", "{e}");
+    }
     // Raised, the rows are accepted.
     let mut f = Preset::FormationKeeping.file().unwrap();
     f.output_interval_s = 1e-1;
@@ -329,6 +333,13 @@ fn settings_without_effect_are_warned_about() {
     assert!(has("update_every = 5 has no effect with design = \"lqr\""), "{warnings:?}");
     let scenario = preset(Preset::Pair, |_| {});
     assert!(ffsim::sim::preflight(&scenario).unwrap().warnings.is_empty());
+    // A day at 10 ms: 8.6 million rows of 27 columns, 5.8 GB.
+    let scenario = preset(Preset::Pair, |f| {
+        f.output_interval_s = 1e-2;
+        f.safety.max_output_rows = Some(100_000_000);
+    });
+    let warnings = ffsim::sim::preflight(&scenario).unwrap().warnings;
+    assert!(warnings.iter().any(|w| w.contains("trajectory.csv will take about 5.8 GB")), "{warnings:?}");
     let scenario = preset(Preset::FormationKeeping, |f| {
         f.duration_s = 10.0;
         f.output_interval_s = 10.0;

@@ -7,6 +7,9 @@ use super::ScenarioError;
 use crate::dynamics::rigid_body::validate_inertia;
 use nalgebra::{Matrix3, Vector3};
 
+/// The longest name accepted, characters.
+pub const MAX_NAME_LENGTH: usize = 100;
+
 /// Checks one file, remembering its name for the messages.
 pub(super) struct Checker<'a> {
     pub(super) source: &'a str,
@@ -86,12 +89,23 @@ impl Checker<'_> {
         Ok(inertia)
     }
 
+    /// A name (of a scenario, a spacecraft: also a folder and column
+    /// prefixes): 1 to [`MAX_NAME_LENGTH`] letters, digits, '_' or '-'.
     pub(super) fn name(&self, key: &str, value: &str) -> Result<String, ScenarioError> {
-        let ok = !value.is_empty() && value.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-');
+        let ok = !value.is_empty()
+            && value.len() <= MAX_NAME_LENGTH
+            && value.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-');
         if ok {
             Ok(value.to_string())
         } else {
-            Err(self.error(key, format!("got {value:?}, expected a non-empty name of letters, digits, '_' or '-'")))
+            let shown: String = value.chars().take(MAX_NAME_LENGTH + 1).collect();
+            Err(self.error(
+                key,
+                format!(
+                    "got {shown:?}{}, expected a name of 1 to {MAX_NAME_LENGTH} letters, digits, '_' or '-'",
+                    if shown.len() < value.len() { "…" } else { "" }
+                ),
+            ))
         }
     }
 }

@@ -36,6 +36,11 @@ pub(super) struct Defaults<'a> {
     pub period_s: f64,
 }
 
+/// `control.scaling_time_s` accepted, s: a millisecond to eleven days, the
+/// range of the loops' own time constants, which the unit is meant to be
+/// near (far from them the scaled matrices' entries spread over more
+/// orders of magnitude than the unscaled ones).
+pub const SCALING_TIME_RANGE_S: (f64, f64) = (1e-3, 1e6);
 /// Default of `control.scaling_time_s`, s.
 pub const DEFAULT_SCALING_TIME_S: f64 = 100.0;
 /// Default of `control.weights.integral_time_s`, s.
@@ -274,9 +279,11 @@ pub(super) fn deputy_control(
         weights,
         update_every,
         delay: control.delay,
-        scaling_time_s: c.positive(
+        scaling_time_s: c.within(
             &k("scaling_time_s"),
             control.scaling_time_s.unwrap_or(DEFAULT_SCALING_TIME_S),
+            SCALING_TIME_RANGE_S.0,
+            SCALING_TIME_RANGE_S.1,
             "a time unit in s",
         )?,
         controllability_tolerance: c.positive(

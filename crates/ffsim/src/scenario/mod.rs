@@ -40,6 +40,8 @@ use std::path::Path;
 pub const DEFAULT_SCENARIO_TOML: &str = include_str!("../../../../scenarios/leo-formation-keeping.toml");
 /// How the embedded default scenario is named in messages.
 pub const DEFAULT_SCENARIO_SOURCE: &str = "<embedded default scenario>";
+/// The largest scenario file read, bytes (16 MiB).
+pub const MAX_FILE_BYTES: u64 = 16 << 20;
 
 /// A validated scenario, SI units.
 #[derive(Debug, Clone, PartialEq)]
@@ -190,10 +192,23 @@ impl Scenario {
     }
 
     /// Read, parse and validate a file.
+    /// The file must be a regular file (or a link to one) of at most
+    /// [`MAX_FILE_BYTES`]: a scenario is a few kB, and a device or a huge
+    /// file given by mistake is refused rather than read.
     pub fn from_file(path: &Path) -> Result<Self, ScenarioError> {
         let source = path.display().to_string();
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| ScenarioError::new(&source, "", format!("cannot read the file: {e}")))?;
+        let refuse = |detail: String| ScenarioError::new(&source, "", detail);
+        let meta = std::fs::metadata(path).map_err(|e| refuse(format!("cannot read the file: {e}")))?;
+        if !meta.is_file() {
+            return Err(refuse("not a regular file (a scenario is a TOML file)".to_string()));
+        }
+        if meta.len() > MAX_FILE_BYTES {
+            return Err(refuse(format!(
+                "{} bytes, above the {MAX_FILE_BYTES} bytes a scenario file may have",
+                meta.len()
+            )));
+        }
+        let text = std::fs::read_to_string(path).map_err(|e| refuse(format!("cannot read the file: {e}")))?;
         Self::from_toml(&text, &source)
     }
 

@@ -124,6 +124,18 @@ fn integrator_settings_must_match_the_method() {
     assert_eq!(e.key, "integrator.method", "{e}");
     let s = Scenario::from_toml(&format!("{MINIMAL}\n[integrator]\nmethod = \"rk4\"\nstep_s = 2.0\n"), "t").unwrap();
     assert_eq!(s.integrator, Method::Rk4 { step: 2.0 });
+    // Steps below a microsecond, and a largest step that cannot reach the
+    // next output within the step budget.
+    let e = error_of(&format!("{MINIMAL}\n[integrator]\nmethod = \"rk4\"\nstep_s = 1e-9\n"));
+    assert_eq!(e.key, "integrator.step_s", "{e}");
+    assert!(e.detail.contains("a step of at least 1e-6 s"), "{e}");
+    let e = error_of(&format!("{MINIMAL}\n[integrator]\nmethod = \"dp54\"\ninitial_step_s = 1e-300\n"));
+    assert_eq!(e.key, "integrator.initial_step_s", "{e}");
+    let e = error_of(&format!(
+        "{MINIMAL}\n[integrator]\nmethod = \"dp87\"\nmax_step_s = 1e-3\n[safety]\nmax_steps_per_output = 1000\n"
+    ));
+    assert_eq!(e.key, "integrator.max_step_s", "{e}");
+    assert!(e.detail.contains("6.000e4 steps per output interval"), "{e}");
 }
 
 #[test]
@@ -134,6 +146,12 @@ fn deputy_names_are_checked_and_unique() {
     assert_eq!(e.key, "deputy[1].name", "{e}");
     let e = error_of(&edited("[[deputy]]\n", "[[deputy]]\nname = \"a,b\"\n"));
     assert_eq!(e.key, "deputy[0].name", "{e}");
+    let long = "x".repeat(300);
+    let e = error_of(&edited("[[deputy]]\n", &format!("[[deputy]]\nname = \"{long}\"\n")));
+    assert!(e.detail.contains("1 to 100 letters") && e.detail.contains("…") && e.detail.len() < 250, "{e}");
+    let e = error_of(&edited("[[deputy]]\n", &format!("[[deputy]]\nname = \"{}\"\n", &long[..101])));
+    assert_eq!(e.key, "deputy[0].name", "{e}");
+    Scenario::from_toml(&edited("[[deputy]]\n", &format!("[[deputy]]\nname = \"{}\"\n", &long[..100])), "t").unwrap();
 }
 
 #[test]
@@ -150,6 +168,19 @@ fn gravity_degree_is_checked() {
 fn unreadable_file_is_an_error() {
     let e = Scenario::from_file(Path::new("/nonexistent/scenario.toml")).unwrap_err();
     assert!(e.to_string().contains("cannot read"), "{e}");
+    // A folder or a device is not read; nor is a file of more than 16 MiB.
+    let e = Scenario::from_file(&std::env::temp_dir()).unwrap_err();
+    assert!(e.to_string().contains("not a regular file"), "{e}");
+    if Path::new("/dev/zero").exists() {
+        let e = Scenario::from_file(Path::new("/dev/zero")).unwrap_err();
+        assert!(e.to_string().contains("not a regular file"), "{e}");
+    }
+    let big = std::env::temp_dir().join(format!("ffsim-big-{}.toml", std::process::id()));
+    let file = std::fs::File::create(&big).unwrap();
+    file.set_len(super::MAX_FILE_BYTES + 1).unwrap();
+    let e = Scenario::from_file(&big).unwrap_err();
+    std::fs::remove_file(&big).unwrap();
+    assert!(e.to_string().contains("16777217 bytes, above the 16777216 bytes"), "{e}");
 }
 
 /// Hostile values found by a review, each refused with its key and real

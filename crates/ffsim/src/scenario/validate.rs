@@ -28,6 +28,9 @@ pub const DEFAULT_ABSOLUTE_TOLERANCE: f64 = 1e-10;
 /// Tolerances accepted: relative in [1e-15, 1e-3], absolute in [1e-15, 1e-3]
 /// (tighter is below rounding; looser controls nothing).
 const TOLERANCE_RANGE: (f64, f64) = (1e-15, 1e-3);
+/// The smallest integration step accepted, s (below it, a run of a day
+/// takes 10¹¹ steps).
+pub const MIN_STEP_S: f64 = 1e-6;
 /// Default `safety.keep_out_radius_m`, m.
 pub const DEFAULT_KEEP_OUT_RADIUS_M: f64 = 5.0;
 /// Default `safety.max_angular_rate_rad_s`, rad/s (57°/s).
@@ -77,11 +80,15 @@ pub fn validate(file: ScenarioFile, source: &str) -> Result<Scenario, ScenarioEr
     }
     let gravity = gravity(&c, file.gravity.model, file.gravity.degree)?;
     let integrator = integrator(&c, &file.integrator)?;
-    if let Method::Rk4 { step } = integrator {
+    let fixed = match &integrator {
+        Method::Rk4 { step } => Some(("integrator.step_s", *step)),
+        Method::DormandPrince54(t) | Method::PrinceDormand87(t) => t.max_step.map(|h| ("integrator.max_step_s", h)),
+    };
+    if let Some((step_key, step)) = fixed {
         let steps = output_interval_s.min(duration_s) / step;
         if steps > safety.max_steps_per_output as f64 {
             return Err(c.error(
-                "integrator.step_s",
+                step_key,
                 format!(
                     "got {step} s: {steps:.3e} steps per output interval, above safety.max_steps_per_output = {}",
                     safety.max_steps_per_output
@@ -280,6 +287,15 @@ fn gravity(c: &Checker, model: GravityKind, degree: Option<usize>) -> Result<Gra
     }
 }
 
+/// An integration step of at least [`MIN_STEP_S`].
+fn step_size(c: &Checker, key: &str, value: f64) -> Result<f64, ScenarioError> {
+    if c.finite(key, value)? >= MIN_STEP_S {
+        Ok(value)
+    } else {
+        Err(c.error(key, format!("got {value}, expected a step of at least {MIN_STEP_S:e} s")))
+    }
+}
+
 fn integrator(c: &Checker, s: &IntegratorSection) -> Result<Method, ScenarioError> {
     let key = |field: &str| format!("integrator.{field}");
     if s.method == MethodKind::Rk4 {
@@ -294,13 +310,13 @@ fn integrator(c: &Checker, s: &IntegratorSection) -> Result<Method, ScenarioErro
             }
         }
         let step = s.step_s.ok_or_else(|| c.error(&key("step_s"), "missing: method = \"rk4\" needs a step in s"))?;
-        return Ok(Method::Rk4 { step: c.positive(&key("step_s"), step, "a positive step in s")? });
+        return Ok(Method::Rk4 { step: step_size(c, &key("step_s"), step)? });
     }
     if s.step_s.is_some() {
         return Err(c.error(&key("step_s"), "applies only to rk4; adaptive methods take initial_step_s / max_step_s"));
     }
-    let optional = |field: &str, value: Option<f64>, what: &str| -> Result<Option<f64>, ScenarioError> {
-        value.map(|v| c.positive(&key(field), v, what)).transpose()
+    let optional = |field: &str, value: Option<f64>| -> Result<Option<f64>, ScenarioError> {
+        value.map(|v| step_size(c, &key(field), v)).transpose()
     };
     let (lo, hi) = TOLERANCE_RANGE;
     let tolerance = |field: &str, value: Option<f64>, default: f64| -> Result<f64, ScenarioError> {
@@ -309,8 +325,8 @@ fn integrator(c: &Checker, s: &IntegratorSection) -> Result<Method, ScenarioErro
     let tolerances = Tolerances {
         relative: tolerance("relative_tolerance", s.relative_tolerance, DEFAULT_RELATIVE_TOLERANCE)?,
         absolute: tolerance("absolute_tolerance", s.absolute_tolerance, DEFAULT_ABSOLUTE_TOLERANCE)?,
-        initial_step: optional("initial_step_s", s.initial_step_s, "a positive step in s")?,
-        max_step: optional("max_step_s", s.max_step_s, "a positive step in s")?,
+        initial_step: optional("initial_step_s", s.initial_step_s)?,
+        max_step: optional("max_step_s", s.max_step_s)?,
     };
     Ok(match s.method {
         MethodKind::Dp54 => Method::DormandPrince54(tolerances),

@@ -31,6 +31,12 @@ pub fn run_to_directory(
     options: &RunOptions,
     progress: &mut dyn FnMut(&Progress),
 ) -> Result<RunSummary, SimError> {
+    if directory.exists() && !directory.is_dir() {
+        return Err(SimError::io(
+            directory,
+            std::io::Error::other("exists and is not a folder (the outputs go into a folder)"),
+        ));
+    }
     std::fs::create_dir_all(directory).map_err(|e| SimError::io(directory, e))?;
     let summary_path = directory.join("summary.json");
     write_summary(&summary_path, &running(scenario))?;
@@ -89,8 +95,15 @@ fn write_summary(path: &Path, summary: &RunSummary) -> Result<(), SimError> {
     let json = serde_json::to_string_pretty(summary).map_err(SimError::Summary)?;
     let temporary = path.with_extension("json.partial");
     let mut file = create_fresh(&temporary)?;
-    writeln!(file, "{json}").and_then(|_| file.sync_all()).map_err(|e| SimError::io(&temporary, e))?;
-    std::fs::rename(&temporary, path).map_err(|e| SimError::io(path, e))
+    let written = writeln!(file, "{json}")
+        .and_then(|_| file.sync_all())
+        .map_err(|e| SimError::io(&temporary, e))
+        .and_then(|_| std::fs::rename(&temporary, path).map_err(|e| SimError::io(path, e)));
+    if written.is_err() {
+        // Nothing half-written is left behind.
+        let _ = std::fs::remove_file(&temporary);
+    }
+    written
 }
 
 /// A new file at `path`: whatever is there (a file, a symbolic link) is

@@ -49,6 +49,10 @@ pub const WARN_FRACTION: f64 = 0.25;
 /// Above this fraction of π/P (|λ|P > 2) the run is refused unless
 /// `allow_fast_loop`, as it is when the sampled loop is unstable.
 pub const REFUSE_FRACTION: f64 = 2.0 / std::f64::consts::PI;
+/// Above this estimated size of `trajectory.csv`, bytes, the run is warned
+/// about; a value takes at most [`BYTES_PER_VALUE`] (`-1.2345678901234567e-123,`).
+pub const TRAJECTORY_WARN_BYTES: f64 = 1e9;
+pub const BYTES_PER_VALUE: f64 = 25.0;
 /// The relative difference from which the loop on the flight software's own
 /// model is reported beside the loop on the truth's plant.
 pub const MODEL_DIFFERENCE: f64 = 1e-3;
@@ -321,6 +325,15 @@ fn guidance_key(index: usize, e: &GuidanceError) -> String {
 /// meant: warnings.
 fn settings_warnings(scenario: &Scenario, warnings: &mut Vec<String>) {
     let duration = scenario.duration_s;
+    let rows = (duration / scenario.output_interval_s).ceil() + 1.0;
+    let columns = super::trajectory::header(&vec![String::new(); scenario.deputies.len()]).len() as f64;
+    let bytes = rows * columns * BYTES_PER_VALUE;
+    if bytes > TRAJECTORY_WARN_BYTES {
+        warnings.push(format!(
+            "trajectory.csv will take about {:.1} GB ({rows:.0} rows of {columns:.0} columns): a longer output_interval_s writes less",
+            bytes / 1e9
+        ));
+    }
     for d in &scenario.deputies {
         let Some(control) = &d.control else { continue };
         let config = &control.flight_software;

@@ -219,7 +219,16 @@ fn outputs_are_written_safely() {
     let blocker = std::env::temp_dir().join(format!("ffsim-sim-blocker-{}", std::process::id()));
     std::fs::write(&blocker, "").unwrap();
     assert!(matches!(write(&s, &blocker.join("out")), Err(SimError::Io { .. })));
+    // The output folder given is a file: said so.
+    let e = write(&s, &blocker).unwrap_err();
+    assert!(e.to_string().contains("exists and is not a folder"), "{e}");
     std::fs::remove_file(&blocker).unwrap();
+    // summary.json cannot be replaced (a folder is in the way): an error,
+    // and no summary.json.partial left behind.
+    std::fs::create_dir_all(dir.join("summary.json")).unwrap();
+    assert!(matches!(write(&s, &dir), Err(SimError::Io { .. })));
+    assert!(!dir.join("summary.json.partial").exists());
+    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 /// A force model's declared discontinuity is an integration boundary: no

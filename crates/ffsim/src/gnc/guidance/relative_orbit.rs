@@ -29,7 +29,12 @@
 //! differenced with the chief's and taken into the Hill frame; ρ̈_T is the
 //! two-body relative acceleration, so the target is natural (the SDC drift d
 //! vanishes on it) for a Keplerian chief. Needs an inclined chief orbit
-//! (the node defines δi_y); i below 1e-6 rad is refused.
+//! (the node defines δi_y): sin i below [`MIN_INCLINATION`] is refused, and
+//! so is a node offset δΩ = δi_y / sin i above [`MAX_NODE_OFFSET`] — near
+//! an equatorial chief a small δi_y is a large rotation of the node, and the
+//! virtual deputy's orbit, still periodic, no longer has the shape of the
+//! first-order form above (its cross-track amplitude is off by about
+//! |δΩ|/2 of a|δi|; at the limit, 0.5 %).
 
 use crate::astro::elements::ClassicalElements;
 use crate::astro::kepler::{eccentric_from_mean, eccentric_from_true, mean_from_eccentric, true_from_eccentric};
@@ -37,8 +42,10 @@ use crate::gnc::model::chief::ChiefState;
 use crate::gnc::model::target::RelativeState;
 use nalgebra::Vector3;
 
-/// Smallest chief inclination the offsets are defined for, rad.
+/// Smallest sin i of the chief the offsets are defined for.
 pub const MIN_INCLINATION: f64 = 1e-6;
+/// Largest node offset δΩ = a·δi_y / (a sin i), rad (module documentation).
+pub const MAX_NODE_OFFSET: f64 = 0.01;
 
 /// Relative orbital elements scaled by the chief's semi-major axis, m.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -59,8 +66,10 @@ pub struct RelativeOrbit {
 pub enum RelativeOrbitError {
     #[error("the chief orbit is not a usable ellipse (e = {0}, a = {1} m)")]
     NotElliptic(f64, f64),
-    #[error("the chief orbit is (nearly) equatorial (i = {0:e} rad): the relative inclination vector is undefined")]
+    #[error("the chief orbit is (nearly) equatorial (i = {0:.6}°): the relative inclination vector is undefined")]
     Equatorial(f64),
+    #[error("iy_m = {iy_m} m needs a node offset δΩ = iy_m / (a sin i) = {node_offset:.3e} rad at the chief's inclination {inclination_deg:.4}°, above the {limit} rad for which the relative orbit keeps its first-order shape (near-equatorial chief: give the cross-track motion with ix_m)", limit = MAX_NODE_OFFSET)]
+    NodeOffset { iy_m: f64, node_offset: f64, inclination_deg: f64 },
     #[error("the virtual deputy's orbit is not an ellipse (e = {0})")]
     DeputyNotElliptic(f64),
 }
@@ -90,7 +99,7 @@ impl QuasiNonsingular {
         }
         let sin_i = h_hat.x.hypot(h_hat.y);
         if sin_i < MIN_INCLINATION {
-            return Err(RelativeOrbitError::Equatorial(sin_i));
+            return Err(RelativeOrbitError::Equatorial(sin_i.atan2(h_hat.z).to_degrees()));
         }
         let node = Vector3::new(-h_hat.y, h_hat.x, 0.0) / sin_i;
         let in_plane = h_hat.cross(&node);
@@ -124,6 +133,13 @@ impl RelativeOrbit {
         // δλ = δu + δΩ cos i (D'Amico eq. 2.2): the node shift has an
         // along-track share, which δλ includes.
         let delta_raan = self.iy_m / (a * c.i.sin());
+        if delta_raan.abs() > MAX_NODE_OFFSET {
+            return Err(RelativeOrbitError::NodeOffset {
+                iy_m: self.iy_m,
+                node_offset: delta_raan,
+                inclination_deg: c.i.to_degrees(),
+            });
+        }
         let deputy = QuasiNonsingular {
             a,
             lambda: c.lambda + self.along_track_m / a - delta_raan * c.i.cos(),
@@ -245,6 +261,44 @@ mod tests {
         let el = ClassicalElements { p: 7e6, e: 0.0, i: 0.0, raan: 0.0, argp: 0.0, nu: 0.0 };
         let (position, velocity) = el.to_cartesian(GM_EARTH).unwrap();
         let c = ChiefState::keplerian(GM_EARTH, position, velocity);
-        assert!(matches!(sample_orbit().evaluate(&c), Err(RelativeOrbitError::Equatorial(_))));
+        let e = sample_orbit().evaluate(&c).unwrap_err();
+        assert!(matches!(e, RelativeOrbitError::Equatorial(_)));
+        assert!(e.to_string().contains("(i = 0.000000°)"), "{e}");
+        // Retrograde equatorial: i = 180°, not its sine.
+        let el = ClassicalElements { i: std::f64::consts::PI, ..el };
+        let (position, velocity) = el.to_cartesian(GM_EARTH).unwrap();
+        let e = sample_orbit().evaluate(&ChiefState::keplerian(GM_EARTH, position, velocity)).unwrap_err();
+        assert!(e.to_string().contains("(i = 180.000000°)"), "{e}");
+    }
+
+    /// Near an equatorial chief, δi_y is a node rotation δΩ = δi_y / sin i:
+    /// up to the limit the target keeps its first-order cross-track
+    /// amplitude a|δi| (to |δΩ|/2 of it), beyond it the target is refused.
+    #[test]
+    fn a_near_equatorial_node_offset_is_bounded() {
+        let a = 7e6;
+        let orbit = |i: f64| {
+            let el = ClassicalElements { p: a, e: 0.0, i, raan: 0.3, argp: 0.0, nu: 0.0 };
+            let (position, velocity) = el.to_cartesian(GM_EARTH).unwrap();
+            ChiefState::keplerian(GM_EARTH, position, velocity)
+        };
+        let cross_only = RelativeOrbit { iy_m: 20.0, ..Default::default() };
+        // δΩ = 20 / (7e6 · sin i) = 0.009 rad.
+        let i = (20.0 / (a * 0.009f64)).asin();
+        let c = orbit(i);
+        let period = 2.0 * std::f64::consts::PI * (a.powi(3) / GM_EARTH).sqrt();
+        let amplitude = (0..64)
+            .map(|k| {
+                let (r, v) = propagate_two_body(GM_EARTH, &c.position, &c.velocity, k as f64 / 64.0 * period).unwrap();
+                cross_only.evaluate(&ChiefState::keplerian(GM_EARTH, r, v)).unwrap().position.z.abs()
+            })
+            .fold(0.0, f64::max);
+        assert!((amplitude / 20.0 - 1.0).abs() < 0.009 / 2.0 + 1e-3, "cross-track amplitude {amplitude} m");
+        let e = cross_only.evaluate(&orbit((20.0 / (a * 0.011f64)).asin())).unwrap_err();
+        assert!(matches!(e, RelativeOrbitError::NodeOffset { .. }), "{e}");
+        assert!(e.to_string().contains("give the cross-track motion with ix_m"), "{e}");
+        // ix_m alone is fine at that inclination.
+        let tilt = RelativeOrbit { ix_m: 20.0, ..Default::default() };
+        assert!(tilt.evaluate(&orbit((20.0 / (a * 0.011f64)).asin())).is_ok());
     }
 }
