@@ -4,7 +4,8 @@
 //! sensors, the flight software (navigation, guidance, error state, the SDRE
 //! gain update with its warm-started Riccati solve, the feed-forward), the
 //! ideal actuators and the truth's metrics — make no heap allocation; nor
-//! does the SDRE controller's update alone, at orders 12 and 21.
+//! does the SDRE controller's update alone, at orders 12 and 21 with six
+//! inputs and at order 12 with twelve.
 //!
 //! The global allocator below counts the allocations made on the thread that
 //! set its flag (the harness's own threads are not counted); the file holds
@@ -99,7 +100,8 @@ fn the_loop_allocates_nothing_per_tick() {
     assert_eq!(updates, 305, "a gain update at every tick");
     assert_eq!(n, 0, "{n} allocations in 300 ticks of the loop");
 
-    // The SDRE update alone, orders 12 and 21 (six inputs).
+    // The SDRE update alone, orders 12 and 21 (six inputs), and 12 with
+    // twelve inputs.
     let inertia = Matrix3::new(10.0, 0.2, 0.0, 0.2, 12.0, 0.1, 0.0, 0.1, 8.0);
     let n_orb = (ffsim::astro::constants::GM_EARTH / 7.078e6f64.powi(3)).sqrt();
     let chief =
@@ -111,20 +113,38 @@ fn the_loop_allocates_nothing_per_tick() {
         hill_from_target: Matrix3::identity(),
         rates: TargetRates { omega: Vector3::new(0.0, 0.0, n_orb), omega_dot: Vector3::zeros() },
     };
-    for integrals in [
-        IntegralStates::default(),
-        IntegralStates { position: true, attitude: true, position_twice: true, ..Default::default() },
+    // Twelve inputs: each wrench axis as an opposed pair.
+    let ideal = ActuationModel::ideal_wrench();
+    let (mut force, mut torque) = (nalgebra::Matrix3xX::zeros(12), nalgebra::Matrix3xX::zeros(12));
+    for j in 0..6 {
+        force.set_column(2 * j, &ideal.force().column(j));
+        force.set_column(2 * j + 1, &(-ideal.force().column(j)));
+        torque.set_column(2 * j, &ideal.torque().column(j));
+        torque.set_column(2 * j + 1, &(-ideal.torque().column(j)));
+    }
+    let pairs = ActuationModel::new(force, torque).unwrap();
+    for (integrals, actuation) in [
+        (IntegralStates::default(), ideal.clone()),
+        (IntegralStates { position: true, attitude: true, position_twice: true, ..Default::default() }, ideal.clone()),
+        (IntegralStates::default(), pairs),
     ] {
+        let inputs = actuation.inputs();
         let model = SdcModel {
             mass: 120.0,
             body: BodyModel { inertia, inertia_inverse: inertia.try_inverse().unwrap() },
             options: SdcOptions { integrals, ..Default::default() },
-            actuation: ActuationModel::ideal_wrench(),
+            actuation,
         };
         let order = model.order();
+        let mut weights =
+            SdreWeights::for_wrench(0.1, 1e-3, 0.1f64.to_radians(), 0.01f64.to_radians(), 600.0, 0.01, 1e-3);
+        if inputs == 12 {
+            let sizes = weights.input_sizes.clone();
+            weights.input_sizes = DVector::from_iterator(12, (0..12).map(|j| sizes[j / 2]));
+        }
         let settings = SdreSettings {
             design: ffsim::gnc::control::Design::Sdre,
-            weights: SdreWeights::for_wrench(0.1, 1e-3, 0.1f64.to_radians(), 0.01f64.to_radians(), 600.0, 0.01, 1e-3),
+            weights,
             update_every: 1,
             delay: false,
             scaling_time_s: 100.0,
@@ -149,6 +169,6 @@ fn the_loop_allocates_nothing_per_tick() {
                 step(&mut controller, &mut x, k);
             }
         });
-        assert_eq!(n, 0, "order {order}: {n} allocations in 200 SDRE updates");
+        assert_eq!(n, 0, "order {order}, {inputs} inputs: {n} allocations in 200 SDRE updates");
     }
 }

@@ -299,15 +299,67 @@ fn a_twelve_input_layout_flies_like_the_wrench() {
     assert!((a.attitude_error_rms_rad - b.attitude_error_rms_rad).abs() < 1e-9);
 }
 
+/// Twelve thrusters whose every firing both pushes and turns the deputy
+/// (two per face, each 0.5 m off the centre along the face's normal and
+/// firing tangentially, opposite ways: the coupled layout of
+/// `gnc::model::sdc` tests), unbounded: position and attitude controlled
+/// together through one set of inputs converge from the sample mission's
+/// 45 m / 75° initial errors and hold to the wrench's accuracy (ideal
+/// actuation: no saturation, every thruster also fires negative).
+#[test]
+fn a_coupled_thruster_layout_controls_position_and_attitude_together() {
+    use ffsim::gnc::model::ActuationModel;
+    use nalgebra::{DVector, Matrix3xX, Vector3};
+    let (mut force, mut torque) = (Matrix3xX::zeros(12), Matrix3xX::zeros(12));
+    for k in 0..6 {
+        let axis = k / 2;
+        let mut arm = Vector3::zeros();
+        arm[axis] = if k % 2 == 0 { 0.5 } else { -0.5 };
+        let mut tangent = Vector3::zeros();
+        tangent[(axis + 1) % 3] = 1.0;
+        for (j, d) in [tangent, -tangent].iter().enumerate() {
+            force.set_column(2 * k + j, d);
+            torque.set_column(2 * k + j, &arm.cross(d));
+        }
+    }
+    let layout = ActuationModel::new(force, torque).unwrap();
+    let wrench = preset(Preset::FormationKeeping, |f| {
+        f.duration_s = 3600.0;
+        point_mass(f);
+        keplerian(f);
+        control(f, 0).settling_time_s = Some(1800.0);
+    });
+    let mut thrusters = wrench.clone();
+    let deputy = &mut thrusters.deputies[0];
+    deputy.actuation = layout.clone();
+    let fsw = &mut deputy.control.as_mut().unwrap().flight_software;
+    fsw.actuation = layout;
+    // Each thruster sized 1 mN: the attitude loop comes out as the
+    // wrench's (0.707 rad/s), the translation loop slower (0.015 rad/s).
+    fsw.controller.weights.input_sizes = DVector::from_element(12, 1e-3);
+    let (a, b) = (control_of(&completed(&wrench), 0), control_of(&completed(&thrusters), 0));
+    assert_eq!(b.inputs, 12);
+    eprintln!("wrench {:?}\nthrusters {:?}\nloop {:?}", a.metrics, b.metrics, b.loop_rates);
+    let l = b.loop_rates.unwrap();
+    assert!((l.attitude_rad_s - 0.707).abs() < 2e-3 && (l.translation_rad_s - 0.0148).abs() < 2e-4, "{l:?}");
+    // Settled at 820 s (the wrench: 848 s), 36 nm and 0.96 nrad RMS after
+    // 30 minutes (the wrench: 116 nm, 0.96 nrad).
+    let m = b.metrics;
+    assert!(m.settling_time_s.is_some_and(|t| t < 900.0), "{m:?}");
+    assert!(m.position_error_rms_m < 5e-8 && m.attitude_error_rms_rad < 1.1e-9, "{m:?}");
+}
+
 /// With ideal sensors the flight software's own error state and the truth's
 /// metrics (the target re-evaluated at the true chief by a guidance of their
 /// own) agree at every tick — observed bit for bit: the two paths compute
-/// the same thing independently.
+/// the same thing independently; and so does a third path, the recorded
+/// row's Hill-frame ρ (the output's own frame) minus the flight software's
+/// target.
 #[test]
 fn with_ideal_knowledge_the_flight_software_sees_the_truth() {
     let scenario = preset(Preset::FormationKeeping, |f| f.duration_s = 600.0);
     let mut sim = ffsim::sim::Simulation::new(&scenario).unwrap();
-    let mut worst: (f64, f64) = (0.0, 0.0);
+    let mut worst: (f64, f64, f64) = (0.0, 0.0, 0.0);
     for k in 0..600 {
         sim.advance_to(k as f64).unwrap();
         sim.tick().unwrap();
@@ -317,7 +369,10 @@ fn with_ideal_knowledge_the_flight_software_sees_the_truth() {
         let fsw_angle = 4.0 * nalgebra::Vector3::new(x[6], x[7], x[8]).norm().atan();
         worst.0 = worst.0.max((fsw_position - truth.position_hill_m).norm());
         worst.1 = worst.1.max((fsw_angle - truth.attitude_rad).abs());
+        let row = sim.snapshot().unwrap();
+        let target = sim.flight_software("deputy1").unwrap().target().unwrap().position;
+        worst.2 = worst.2.max((row.deputies[0].position_hill - target - fsw_position).norm());
     }
-    eprintln!("largest difference: {:e} m, {:e} rad", worst.0, worst.1);
-    assert!(worst.0 < 1e-9 && worst.1 < 1e-12, "{worst:?}");
+    eprintln!("largest difference: {:e} m, {:e} rad; recorded row {:e} m", worst.0, worst.1, worst.2);
+    assert!(worst.0 < 1e-9 && worst.1 < 1e-12 && worst.2 < 1e-9, "{worst:?}");
 }

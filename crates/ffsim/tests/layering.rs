@@ -121,3 +121,94 @@ fn the_check_sees_a_violation() {
     assert_eq!(found, vec![(1, "dynamics".to_string()), (3, "sim".to_string())]);
     assert_eq!(references("use crate::{astro, sim};").iter().filter(|(_, n)| n == "sim").count(), 1);
 }
+
+/// Inside the flight software, the same rule: the models at the bottom,
+/// guidance, navigation and control on them, the configuration on those,
+/// the flight software on top (docs/theory.md §8).
+const GNC_ALLOWED: &[(&str, &[&str])] = &[
+    ("model", &[]),
+    ("measurement", &[]),
+    ("command", &[]),
+    ("guidance", &["model"]),
+    ("nav", &["model", "measurement"]),
+    ("control", &["model"]),
+    ("config", &["model", "guidance", "control"]),
+    ("flight_software", &["model", "measurement", "command", "guidance", "nav", "control", "config"]),
+];
+
+/// The `gnc` submodules named on the code lines of `text`, a file of module
+/// path `module` (e.g. `["gnc", "guidance", "attitude"]`): `crate::gnc::x`
+/// and `super::…::x` resolved against the path.
+fn gnc_references(text: &str, module: &[String]) -> Vec<(usize, String)> {
+    let mut out = Vec::new();
+    for (number, line) in text.lines().enumerate() {
+        let code = line.trim_start();
+        if code.starts_with("//") {
+            continue;
+        }
+        let code = code.split("//").next().unwrap_or("");
+        let mut rest = code;
+        while let Some(at) = rest.find("crate::gnc::") {
+            let after = &rest[at + "crate::gnc::".len()..];
+            out.push((number + 1, after.chars().take_while(|c| c.is_alphanumeric() || *c == '_').collect()));
+            rest = after;
+        }
+        let mut rest = code;
+        while let Some(at) = rest.find("super::") {
+            // A whole chain super::super::…::name, not a tail of one.
+            if at >= 2 && &rest[at - 2..at] == "::" {
+                rest = &rest[at + 7..];
+                continue;
+            }
+            let mut after = &rest[at..];
+            let mut path: Vec<String> = module.to_vec();
+            while let Some(tail) = after.strip_prefix("super::") {
+                path.pop();
+                after = tail;
+            }
+            let name: String = after.chars().take_while(|c| c.is_alphanumeric() || *c == '_').collect();
+            if path.len() == 1 && path[0] == "gnc" && !name.is_empty() {
+                out.push((number + 1, name));
+            }
+            rest = after;
+        }
+    }
+    out
+}
+
+/// The module path of a file under `src/` (`mod.rs` is its folder's).
+fn module_path(src: &Path, path: &Path) -> Vec<String> {
+    let relative = path.strip_prefix(src).unwrap().with_extension("");
+    let mut parts: Vec<String> = relative.iter().map(|p| p.to_string_lossy().into_owned()).collect();
+    if parts.last().is_some_and(|p| p == "mod") {
+        parts.pop();
+    }
+    parts
+}
+
+#[test]
+fn the_flight_software_is_layered_inside() {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let allowed: BTreeMap<&str, &[&str]> = GNC_ALLOWED.iter().copied().collect();
+    let mut paths = Vec::new();
+    files(&src.join("gnc"), &mut paths);
+    let (mut checked, mut violations) = (0, Vec::new());
+    for path in paths {
+        let module = module_path(&src, &path);
+        let Some(own) = module.get(1) else { continue };
+        assert!(allowed.contains_key(own.as_str()), "gnc::{own} is not in the table");
+        let text = std::fs::read_to_string(&path).unwrap();
+        for (line, name) in gnc_references(&text, &module) {
+            checked += 1;
+            if name != *own && allowed.contains_key(name.as_str()) && !allowed[own.as_str()].contains(&name.as_str()) {
+                violations.push(format!("{}:{line}: gnc::{own} names gnc::{name}", path.display()));
+            }
+        }
+    }
+    assert!(checked > 50, "the check saw only {checked} references");
+    assert!(violations.is_empty(), "gnc layering broken:\n{}", violations.join("\n"));
+    // And it sees one.
+    let module: Vec<String> = ["gnc", "model", "sdc"].iter().map(|s| s.to_string()).collect();
+    let planted = "use super::super::guidance::Guidance;\nuse crate::gnc::control::X;\nuse super::chief::C;";
+    assert_eq!(gnc_references(planted, &module), vec![(1, "guidance".to_string()), (2, "control".to_string())]);
+}

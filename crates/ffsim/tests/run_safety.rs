@@ -54,8 +54,8 @@ fn an_allowed_fast_loop_diverges_and_stops_with_its_cause() {
     let error = summary.error.unwrap();
     assert!(error.contains("deputy1 angular rate") && error.contains("exceeds the 1 rad/s limit"), "{error}");
     assert!(error.contains("is too fast for the 1 s control period"), "{error}");
-    // Within seconds of simulated time, so within seconds of wall time.
-    assert!(summary.simulated_s < 60.0, "{}", summary.simulated_s);
+    // Within seconds of simulated time (3 s), so within seconds of wall time.
+    assert!(summary.simulated_s <= 5.0, "{}", summary.simulated_s);
     assert!(summary.output_rows >= 1, "the rows before the divergence are kept");
     assert!(
         summary.warnings.iter().any(|w| w.contains("allow_fast_loop = true: run anyway")),
@@ -206,48 +206,86 @@ fn a_deputy_flying_off_stops_the_run() {
     assert!(summary.simulated_s < 300.0, "{}", summary.simulated_s);
 }
 
-/// The limit the bandwidth check rests on, measured on the closed loop: an
-/// attitude loop designed critically damped (ζ = 1 about its fastest axis,
-/// Bryson sizes chosen for it) converges at |λ|P = 0.9 and diverges at 1.1,
-/// the double-integrator limit |λ|P = 1 of `gnc::control::bandwidth`; the
-/// sampled-loop radius of the check says the same (below and above 1).
-#[test]
-fn a_critically_damped_loop_diverges_at_its_limit() {
-    let outcome = |r: f64| {
-        let scenario = preset(Preset::FormationKeeping, |f| {
-            f.duration_s = 1200.0;
-            f.output_interval_s = 60.0;
-            point_mass(f);
-            keplerian(f);
-            // Double integrator θ̈ = τ/J per axis (J the smallest principal
-            // moment): ω_n² = τ_s/(J θ_s) and ζ = 1 for ω_s = τ_s/(√2 J ω_n).
-            let j = 7.99;
-            let (torque, omega_n) = (1e-3, r);
-            let theta = torque / (j * omega_n * omega_n);
-            let rate = torque / (2f64.sqrt() * j * omega_n);
-            let c = control(f, 0);
+/// The sample mission with one attitude design (`None`: the shipped
+/// weights; `Some(ζ)`: Bryson sizes making each attitude axis a double
+/// integrator of natural frequency 1 rad/s and damping ζ ≥ 1/√2 about its
+/// smallest principal moment) at control period `period_s`, 20 minutes.
+fn attitude_design(zeta: Option<f64>, period_s: f64) -> ffsim::scenario::Scenario {
+    preset(Preset::FormationKeeping, |f| {
+        f.duration_s = 1200.0;
+        f.output_interval_s = 60.0;
+        f.control_period_s = Some(period_s);
+        point_mass(f);
+        keplerian(f);
+        let c = control(f, 0);
+        if let Some(zeta) = zeta {
+            // Per axis (σ ≈ θ/4): ω_n² = τ_s/(J θ_s) and, with
+            // k_d² = τ_s²/ω_s² + 2 k_p J, 2ζω_n J = k_d, i.e.
+            // ω_s = τ_s / (J ω_n √(4ζ² − 2)) (no rate weight at ζ = 1/√2).
+            let (j, torque, omega_n) = (7.99, 1e-3, 1.0);
             c.weights.torque_n_m = torque;
-            c.weights.attitude_deg = theta.to_degrees();
-            c.weights.rate_deg_s = rate.to_degrees();
-            c.allow_fast_loop = true;
-            c.settling_time_s = Some(600.0);
-            // A fast loop taking out a 75° error spins past 1 rad/s on the
-            // way, stable or not: the divergence limit is raised.
-            f.safety.max_angular_rate_rad_s = Some(20.0);
-        });
-        let summary = run(&scenario, |_| Ok(())).unwrap();
-        let c = summary.deputies[0].control.clone().unwrap();
-        let loops = c.loop_rates.unwrap();
-        eprintln!("r = {r}: {:?} {:?} {:?}", loops, summary.error, c.metrics.attitude_error_max_rad);
-        (summary.status, loops, c.metrics.attitude_error_max_rad)
+            c.weights.attitude_deg = (torque / (j * omega_n * omega_n)).to_degrees();
+            let shape = 4.0 * zeta * zeta - 2.0;
+            c.weights.rate_deg_s =
+                if shape > 1e-12 { (torque / (j * omega_n * shape.sqrt())).to_degrees() } else { 1e12 };
+        }
+        c.allow_fast_loop = true;
+        c.settling_time_s = Some(600.0);
+        // A fast loop taking out a 75° error spins past 1 rad/s on the
+        // way, stable or not: the divergence limit is raised.
+        f.safety.max_angular_rate_rad_s = Some(20.0);
+    })
+}
+
+/// The limit the bandwidth check rests on, measured on the closed loop: for
+/// attitude designs of damping ζ = 1 and 1/√2 and for the shipped weights,
+/// the control period P* at which the sampled-loop radius of the check
+/// crosses 1 puts |λ|P* where the double-integrator theory of
+/// `gnc::control::bandwidth` says (1.027 for 1 and 1.414 for √2, within
+/// 3 %; the shipped, overdamped design at 1.72, between 1 and 2); and the
+/// run itself converges at 0.95 P* and diverges by 1.1 P* (the nonlinear
+/// loop converging from its 75° initial error is not quite the frozen
+/// linearisation: ζ = 1/√2 still converges at 1.05 P*).
+/// |λ| is 1.056 rad/s for the designs of ω_n = 1: linearised at the 75°
+/// error, the MRP kinematics' factor (1 + |σ|²) speeds the loop up.
+#[test]
+fn sampled_loops_diverge_where_the_theory_says() {
+    let check = |zeta: Option<f64>, period: f64| {
+        ffsim::sim::preflight(&attitude_design(zeta, period)).unwrap().loops[1].unwrap().rates.unwrap()
     };
-    let (status, loops, error) = outcome(0.9);
-    assert_eq!(status, RunStatus::Completed);
-    assert!((loops.attitude_rad_s / 0.9 - 1.0).abs() < 0.1, "{loops:?}");
-    assert!(loops.sampled_radius < 1.0 && error < 1e-6, "{loops:?} {error}");
-    let (status, loops, error) = outcome(1.1);
-    assert!(loops.sampled_radius > 1.0, "{loops:?}");
-    assert!(status == RunStatus::Failed || error > 0.1, "{status:?} {error}");
+    for (zeta, theory) in
+        [(Some(1.0), Some(1.0)), (Some(std::f64::consts::FRAC_1_SQRT_2), Some(2f64.sqrt())), (None, None)]
+    {
+        let (mut lo, mut hi) = (0.05, 20.0);
+        for _ in 0..40 {
+            let mid = (lo * hi as f64).sqrt();
+            if check(zeta, mid).sampled_radius < 1.0 {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        let fastest = check(zeta, lo).attitude;
+        let limit = fastest * lo;
+        eprintln!("ζ = {zeta:?}: |λ| = {fastest:.4} rad/s, P* = {lo:.4} s, |λ|P* = {limit:.4}");
+        match theory {
+            Some(theory) => assert!((limit / theory - 1.0).abs() < 0.03, "ζ = {zeta:?}: |λ|P* = {limit}"),
+            None => assert!((limit - 1.72).abs() < 0.02, "shipped: |λ|P* = {limit}"),
+        }
+        let outcome = |period: f64| {
+            let summary = run(&attitude_design(zeta, period), |_| Ok(())).unwrap();
+            let error = summary.deputies[0].control.as_ref().unwrap().metrics.attitude_error_max_rad;
+            eprintln!(
+                "  P = {period:.4} s: {:?}, {:?}, max attitude error after 600 s {error:e} rad",
+                summary.status, summary.error
+            );
+            (summary.status, error)
+        };
+        let (status, error) = outcome(0.95 * lo);
+        assert!(status == RunStatus::Completed && error < 1e-3, "ζ = {zeta:?} at 0.95 P*: {status:?} {error}");
+        let (status, error) = outcome(1.1 * lo);
+        assert!(status == RunStatus::Failed || error > 0.1, "ζ = {zeta:?} at 1.1 P*: {status:?} {error}");
+    }
 }
 
 /// The bandwidth check closes the flight software's gain on the truth's

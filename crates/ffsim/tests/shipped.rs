@@ -81,7 +81,27 @@ fn run_as_shipped(preset: Preset) -> (RunSummary, Option<ControlSummary>) {
     let summary = completed(&common::preset(preset, |_| {}));
     same_as_before(preset, &summary);
     let control = summary.deputies[0].control.clone();
+    if let Some(c) = &control {
+        shipped_loop(preset, c);
+    }
     (summary, control)
+}
+
+/// Every shipped loop as the user guide quotes it: fastest mode 0.707–0.709
+/// rad/s (attitude), translation 0.083 rad/s, 22.5–22.6 % of the Nyquist
+/// rate at 1 Hz, sampled-loop radius 0.990 (the slow translation modes),
+/// the flight software's model of the plant the truth's.
+fn shipped_loop(preset: Preset, c: &ControlSummary) {
+    let l = c.loop_rates.unwrap();
+    let within = |value: f64, lo: f64, hi: f64| value >= lo && value <= hi;
+    assert!(
+        within(l.fastest_rad_s, 0.706, 0.710) && (l.fastest_rad_s - l.attitude_rad_s).abs() < 1e-12,
+        "{preset:?}: {l:?}"
+    );
+    assert!(within(l.translation_rad_s, 0.0825, 0.0830), "{preset:?}: {l:?}");
+    assert!(within(l.fraction_of_nyquist, 0.2245, 0.2260), "{preset:?}: {l:?}");
+    assert!(within(l.sampled_radius, 0.9895, 0.9905), "{preset:?}: {l:?}");
+    assert_eq!(l.model_fastest_rad_s, None, "{preset:?}");
 }
 
 /// The sample mission (the embedded default): one day against J2..J6, the

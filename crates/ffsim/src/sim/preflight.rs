@@ -3,17 +3,24 @@
 //!
 //! - **Bandwidth.** Each controlled deputy's flight software designs its gain
 //!   at the initial state (on a copy, from ideal measurements of the initial
-//!   truth), and the fastest mode of the closed loop `A − BK` is compared
+//!   truth); the gain is closed on the truth's plant (the flight software's
+//!   model with the truth's μ, J2, mass, inertia and actuation: what the
+//!   loop will really be; the loop on the flight software's own model is
+//!   reported beside it when the two differ by more than
+//!   [`MODEL_DIFFERENCE`]), and the fastest mode of `A − BK` is compared
 //!   with the control period P ([`crate::gnc::control::bandwidth`]): with
 //!   the command held over P, a mode of |λ| turns by |λ|P per tick, against
-//!   the Nyquist limit π. The sampled loop diverges somewhere between 0.32
-//!   and 0.64 of the Nyquist rate π/P, depending on the damping; so the run
-//!   is warned about above [`WARN_FRACTION`] (a critically damped loop is
-//!   then within 21 % of its limit), and refused — unless the scenario says
+//!   the Nyquist limit π. The loops LQR designs of double integrators make
+//!   (ζ ≥ 1/√2) diverge sampled between 0.32 and 0.64 of the Nyquist rate
+//!   π/P depending on the damping (a lightly damped loop sooner, which the
+//!   sampled-loop radius below catches); so the run is warned about above
+//!   [`WARN_FRACTION`] (a critically damped loop is then within 21 % of
+//!   its limit), and refused — unless the scenario says
 //!   `allow_fast_loop = true` — above [`REFUSE_FRACTION`] (no damping keeps
-//!   it stable) or when the sampled loop linearised at the initial state is
-//!   unstable (the spectral radius of Φ − ΓK at least 1). The limits were
-//!   measured on the sample mission's loop: `docs/validation.md`.
+//!   it stable) or when the sampled loop of the SDC model frozen at the
+//!   initial state is unstable (the spectral radius of Φ − ΓK at least 1).
+//!   The limits were measured on the sample mission's loop:
+//!   `docs/validation.md`.
 //! - **Keep-out of the targets.** Each target path is sampled over the run
 //!   (a sample per tick, or [`KEEP_OUT_SAMPLES_PER_ORBIT`] per orbit if that
 //!   is fewer, and at the guidance events; a J2-free target propagated in

@@ -6,16 +6,29 @@
 //! A sampled loop sees each mode turn by |λ|P per tick; the continuous
 //! design is only meaningful while that is small against the Nyquist limit π
 //! (DESIGN §2, "a bandwidth check against the control period"). How small
-//! depends on the damping: for a double integrator under state feedback with
-//! the command held (each axis of the SDC model near its reference), the
-//! sampled loop is stable below |λ|P = 1/ζ for ζ ≤ 1 and below
-//! 1 + √(1 − 1/ζ²) for ζ ≥ 1 — never below 1 (ζ = 1, 0.32 of Nyquist),
-//! never above 2 (0.64 of Nyquist); measured on the closed loop of the
-//! sample mission to within 3 % (`docs/validation.md`). The exact answer for
-//! the linearisation at one state is the spectral radius of the sampled
-//! closed loop `Φ − ΓK`, Φ = e^{AP}, Γ = ∫₀ᴾ e^{As} ds B (both from one
-//! exponential of the augmented matrix `[[A, B], [0, 0]]·P`; Van Loan 1978,
-//! *IEEE TAC* 23): below 1 the sampled loop converges there.
+//! depends on the damping. For a double integrator ẍ = u under state
+//! feedback u = −ω²x − 2ζωẋ held over P (each axis of the SDC model near
+//! its reference), the sampled loop x_{k+1} = (Φ − ΓK) x_k has the
+//! characteristic polynomial z² − (2 − 2ζa − a²/2) z + (1 − 2ζa + a²/2),
+//! a = ωP, and Jury's conditions make it stable exactly when
+//!
+//! ```text
+//! a < 4ζ   and   a < 1/ζ
+//! ```
+//!
+//! For ζ ≤ 1 the poles are complex with |λ| = ω, so the limit on |λ|P is
+//! min(4ζ, 1/ζ): 1 at ζ = 1 (0.32 of Nyquist), √2 at ζ = 1/√2, 2 at
+//! ζ = 1/2 (0.64 of Nyquist, the most any damping allows), and 4ζ below
+//! ζ = 1/4 — a lightly damped loop can be unstable at any speed (0.4 at
+//! ζ = 0.1). For ζ ≥ 1 the fastest real pole is |λ| = ω(ζ + √(ζ² − 1)) and
+//! the limit 1 + √(1 − 1/ζ²), from 1 up to 2. LQR designs of double
+//! integrators have ζ ≥ 1/√2, so for them the limit is between 1 and 2;
+//! measured on the closed loop of the sample mission (`docs/validation.md`).
+//! The test at one state is the spectral radius of the sampled closed loop
+//! `Φ − ΓK`, Φ = e^{AP}, Γ = ∫₀ᴾ e^{As} ds B (both from one exponential of
+//! the augmented matrix `[[A, B], [0, 0]]·P`; Van Loan 1978, *IEEE TAC*
+//! 23): below 1 the loop, frozen at that state's SDC model, converges
+//! sampled every P.
 //!
 //! The fastest mode of the whole matrix decides; the translation and
 //! attitude blocks' own fastest modes (eigenvalues of the diagonal blocks of
@@ -132,8 +145,8 @@ mod tests {
     /// The sampled loop of one double integrator ẍ = u, u = −k_p x − k_d ẋ held
     /// over P, against its closed form: x_{k+1} = Φ x_k with
     /// Φ = [[1 − k_pP²/2, P − k_dP²/2], [−k_pP, 1 − k_dP]]; and the stability
-    /// limits of the module documentation (ζ = 1: |λ|P = 1; ζ = 0.707:
-    /// |λ|P = √2).
+    /// limits of the module documentation, from lightly damped (ζ = 0.1:
+    /// |λ|P = 0.4) to overdamped (ζ = 2: 1.87).
     #[test]
     fn the_sampled_radius_has_its_closed_form_and_limits() {
         let a = DMatrix::from_row_slice(2, 2, &[0.0, 1.0, 0.0, 0.0]);
@@ -143,13 +156,23 @@ mod tests {
         let phi = DMatrix::from_row_slice(2, 2, &[1.0 - kp * p * p / 2.0, p - kd * p * p / 2.0, -kp * p, 1.0 - kd * p]);
         let expected = phi.complex_eigenvalues().iter().map(|l| l.norm()).fold(0.0, f64::max);
         assert!((sampled_radius(&a, &b, &k, p) - expected).abs() < 1e-12);
-        // ω = 1 rad/s: k_p = ω², k_d = 2ζω; at the limits ρ = 1.
-        for (zeta, limit) in [(1.0, 1.0), (std::f64::consts::FRAC_1_SQRT_2, std::f64::consts::SQRT_2)] {
+        // ω = 1 rad/s: k_p = ω², k_d = 2ζω; at the limits ρ = 1. The limit
+        // on |λ|P: min(4ζ, 1/ζ) for ζ ≤ 1, 1 + √(1 − 1/ζ²) for ζ ≥ 1.
+        for (zeta, limit) in [
+            (1.0, 1.0),
+            (std::f64::consts::FRAC_1_SQRT_2, std::f64::consts::SQRT_2),
+            (0.5, 2.0),
+            (0.25, 1.0),
+            (0.1, 0.4),
+            (2.0, 1.0 + 0.75f64.sqrt()),
+        ] {
             let k = DMatrix::from_row_slice(1, 2, &[1.0, 2.0 * zeta]);
             let fastest = loop_rates(&a, &b, &k, 1.0, &[0, 1], &[]).fastest;
-            assert!((fastest - 1.0).abs() < 1e-6, "{fastest}");
-            assert!(sampled_radius(&a, &b, &k, limit * 0.99) < 1.0, "ζ = {zeta}");
-            assert!(sampled_radius(&a, &b, &k, limit * 1.01) > 1.0, "ζ = {zeta}");
+            let expected = if zeta <= 1.0 { 1.0 } else { zeta + (zeta * zeta - 1.0f64).sqrt() };
+            assert!((fastest - expected).abs() < 1e-6, "{fastest}");
+            let period = limit / fastest;
+            assert!(sampled_radius(&a, &b, &k, period * 0.99) < 1.0, "ζ = {zeta}");
+            assert!(sampled_radius(&a, &b, &k, period * 1.01) > 1.0, "ζ = {zeta}");
         }
     }
 }
