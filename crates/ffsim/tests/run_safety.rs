@@ -256,9 +256,9 @@ fn sampled_loops_diverge_where_the_theory_says() {
     for (zeta, theory) in
         [(Some(1.0), Some(1.0)), (Some(std::f64::consts::FRAC_1_SQRT_2), Some(2f64.sqrt())), (None, None)]
     {
-        let (mut lo, mut hi) = (0.05, 20.0);
+        let (mut lo, mut hi) = (0.05f64, 20.0f64);
         for _ in 0..40 {
-            let mid = (lo * hi as f64).sqrt();
+            let mid = (lo * hi).sqrt();
             if check(zeta, mid).sampled_radius < 1.0 {
                 lo = mid;
             } else {

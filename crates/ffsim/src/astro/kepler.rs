@@ -42,6 +42,29 @@ use thiserror::Error;
 /// Stop within 4 ulp of max(|x|, 1); the bisection alone needs < 70 iterations.
 const CONVERGENCE: Convergence = Convergence { ulps: 4.0, floor: 1.0, max_iterations: 200 };
 
+/// Below this |M| the elliptic root is found to 4 ulp of itself (it can be
+/// as small as M/(1 − e)), not of max(|E|, 1).
+const SMALL_MEAN_ANOMALY: f64 = 1e-3;
+const RELATIVE_CONVERGENCE: Convergence = Convergence { ulps: 4.0, floor: 0.0, max_iterations: 200 };
+
+/// x − sin x without cancellation: its Taylor series below |x| = 1/2
+/// (through x¹⁹: the next term is below 10⁻²² of the sum), the difference
+/// above (which loses at most 25 of the 2⁵² of its ulps).
+fn x_minus_sin(x: f64) -> f64 {
+    if x.abs() >= 0.5 {
+        return x - x.sin();
+    }
+    // x³ Σ_{k=1..9} (−1)^{k+1} x^{2k−2}/(2k+1)!, nested: each term is the
+    // one before times −x²/((2k)(2k+1)).
+    let x2 = x * x;
+    let mut inner = 1.0;
+    for k in (2..=9).rev() {
+        let n = f64::from(2 * k);
+        inner = 1.0 - x2 / (n * (n + 1.0)) * inner;
+    }
+    x * x2 * inner / 6.0
+}
+
 /// Above this hyperbolic anomaly (estimated by the asymptote `ln(2M/e)`, a
 /// lower bound of the root) Kepler's hyperbolic equation is solved in
 /// logarithmic form.
@@ -130,11 +153,28 @@ pub fn try_eccentric_from_mean(e: f64, mean_anomaly: f64) -> Result<f64, KeplerE
             r
         }
     };
-    let residual = |x: f64| (x - e * x.sin() - m, 1.0 - e * x.cos());
-    // Danby's starter, E0 = M + 0.85 e sign(sin M), inside |E − M| ≤ e.
-    let start = m + 0.85 * e * m.sin().signum();
-    let x = newton_bisect(residual, m - e, m + e, start, CONVERGENCE)
-        .ok_or(KeplerError::NotConverged { e, mean_anomaly })?;
+    // The residual as (1 − e)E + e(E − sin E) − M (1 − e exact, E − sin E by
+    // its series near 0, 1 − cos E = 2 sin²(E/2)): no cancellation at
+    // periapsis even for e → 1, where E − e sin E loses every digit.
+    let one_minus_e = 1.0 - e;
+    let residual = |x: f64| {
+        let half = (0.5 * x).sin();
+        (one_minus_e * x + e * x_minus_sin(x) - m, one_minus_e + 2.0 * e * half * half)
+    };
+    // The root has the sign of M (|M| ≤ π): the bracket on that side.
+    let (lo, hi) = if m >= 0.0 { ((m - e).max(0.0), m + e) } else { (m - e, (m + e).min(0.0)) };
+    let (start, convergence) = if m.abs() < SMALL_MEAN_ANOMALY {
+        // Near periapsis the root may be far below 1 (M/(1 − e) for M → 0):
+        // Newton from above it, from the smaller of the two upper bounds of
+        // the convex residual, (1 − e)E ≤ M and eE³/6·(1 − E²/20) ≤ M, to a
+        // tolerance relative to E itself.
+        let bound = (m.abs() / one_minus_e).min((6.0 * m.abs() / e).cbrt() * 1.1);
+        (bound.copysign(m), RELATIVE_CONVERGENCE)
+    } else {
+        // Danby's starter, E0 = M + 0.85 e sign(sin M), inside |E − M| ≤ e.
+        (m + 0.85 * e * m.sin().signum(), CONVERGENCE)
+    };
+    let x = newton_bisect(residual, lo, hi, start, convergence).ok_or(KeplerError::NotConverged { e, mean_anomaly })?;
     // Back to the revolution of M: E − M = E₀ − M₀ = e sin E.
     Ok(if m == mean_anomaly { x } else { mean_anomaly + (x - m) })
 }
@@ -311,6 +351,57 @@ mod tests {
             }
         }
         assert!(worst <= 1e-14, "worst elliptic residual {worst:e}");
+    }
+
+    /// Near periapsis with e → 1 (a review's case: e = 1 − 10⁻⁹, M = 1e-300
+    /// came out negative): E has the sign of M and the relative accuracy of
+    /// the small-E expansion M = (1 − e)E + eE³/6 − eE⁵/120, whose root is
+    /// found here independently by bisection in that form; and x − sin x
+    /// against its direct difference where that is exact enough.
+    #[test]
+    fn tiny_mean_anomalies_near_the_parabola() {
+        let mut compared = 0;
+        for e in [0.0, 0.5, 0.999, 0.999_999_999] {
+            for m in [1e-300, 1e-200, 1e-30, 1e-12, 1e-6, 9.9e-4] {
+                for m in [m, -m] {
+                    let big_e = eccentric_from_mean(e, m);
+                    assert!(big_e.signum() == m.signum() && big_e.abs() >= m.abs(), "e {e}, M {m:e}: E {big_e:e}");
+                    // The expansion's root by bisection, compared where the
+                    // next term, eE⁷/5040, is below 1e-15 of the retained
+                    // (1 − e)E + eE³/6.
+                    let series = |x: f64| (1.0 - e) * x + e * x * x * x / 6.0 * (1.0 - x * x / 20.0) - m.abs();
+                    let (mut lo, mut hi) = (0.0, m.abs() / (1.0 - e).max(1e-300));
+                    hi = hi.min(1.0);
+                    for _ in 0..2000 {
+                        let mid = 0.5 * (lo + hi);
+                        if mid == lo || mid == hi {
+                            break;
+                        }
+                        if series(mid) > 0.0 {
+                            hi = mid
+                        } else {
+                            lo = mid
+                        }
+                    }
+                    let root = 0.5 * (lo + hi);
+                    if e * root.powi(6) / 5040.0 <= 1e-15 * (1.0 - e + e * root * root / 6.0) {
+                        compared += 1;
+                        assert!(
+                            (big_e.abs() - root).abs() <= 1e-13 * root,
+                            "e {e}, M {m:e}: E {big_e:e}, expansion {root:e}"
+                        );
+                    }
+                }
+            }
+        }
+        assert!(compared >= 30, "{compared} cases compared");
+        // Where the direct difference is exact to its rounding (2 ulp of x).
+        for x in [1e-3, 0.1, 0.3, 0.49, 0.5, 0.7, 2.0] {
+            let direct = x - f64::sin(x);
+            assert!((x_minus_sin(x) - direct).abs() <= 2.0 * f64::EPSILON * x, "{x}");
+            assert_eq!(x_minus_sin(-x), -x_minus_sin(x));
+        }
+        assert_eq!(eccentric_from_mean(0.999_999_999, 0.0), 0.0);
     }
 
     /// Hyperbolic residual, relative to max(1, |M|) because |M| up to 1000 has an

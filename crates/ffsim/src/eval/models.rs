@@ -143,6 +143,9 @@ fn propagate(input: &Input) -> Result<Map<String, Value>, String> {
     Ok(Output::new("propagate").vector("r", &r)?.vector("v", &v)?.done())
 }
 
+/// The largest state and input counts `care` takes.
+pub const MAX_CARE_ORDER: usize = 1000;
+
 /// `{"A", "B", "Q", "R"}` (rows as inner arrays) → `{"X", "residual"}`: the
 /// stabilising solution of `AᵀX + XA − XBR⁻¹BᵀX + Q = 0` ([`riccati::care`])
 /// and its normalised residual; no stabilising solution is an error.
@@ -155,6 +158,15 @@ fn propagate(input: &Input) -> Result<Map<String, Value>, String> {
 /// (`no stabilising solution: …`) when none does.
 fn care(input: &Input) -> Result<Map<String, Value>, String> {
     let (a, b, q, r) = (input.matrix("A")?, input.matrix("B")?, input.matrix("Q")?, input.matrix("R")?);
+    if a.nrows().max(b.ncols()) > MAX_CARE_ORDER {
+        return Err(format!(
+            "A is {}×{} and B {}×{}: at most {MAX_CARE_ORDER} states and inputs (the solve is O(n³) on a 2n Hamiltonian; CAREX goes to n = 421)",
+            a.nrows(),
+            a.ncols(),
+            b.nrows(),
+            b.ncols()
+        ));
+    }
     let options = CareOptions { require_semidefinite_q: false, ..CareOptions::default() };
     let solution = solve_care_with(&a, &b, &q, &r, &options).map_err(|e| e.to_string())?;
     let output = Output::new("care").matrix("X", &solution.x)?;

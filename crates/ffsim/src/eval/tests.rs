@@ -107,6 +107,12 @@ fn care_answers_and_reports_no_solution() {
     assert!(e.contains("stabilis"), "{e}");
     assert!(fails(r#"{"model": "care", "A": [[0.0, 1.0], [0.0]], "B": [[0.0]], "Q": [[0.0]], "R": [[1.0]]}"#)
         .contains("equal-length rows"));
+    // Beyond 1000 states: refused at once, not solved for minutes.
+    let zeros = |n: usize, m: usize| vec![vec![0.0; m]; n];
+    let big =
+        json!({"model": "care", "A": zeros(1001, 1001), "B": zeros(1001, 1), "Q": zeros(1001, 1001), "R": [[1.0]]});
+    let e = fails(&big.to_string());
+    assert!(e.contains("at most 1000 states and inputs"), "{e}");
 }
 
 /// Regression: e = 1.5, M = 1e308 hit an `unreachable!` in the hyperbolic
