@@ -91,7 +91,7 @@ fn run(path: Option<PathBuf>, out: Option<PathBuf>) -> ExitCode {
         eprintln!("warning: {w}");
     }
     let directory = out.unwrap_or_else(|| PathBuf::from("out").join(&scenario.name));
-    let options = RunOptions { interrupt: Some(interrupt) };
+    let options = RunOptions { interrupt: Some(interrupt), checks: Some(checks.clone()) };
     let mut display = progress::Display::new();
     let result = run_to_directory(&scenario, &directory, &options, &mut |p| display.update(p));
     display.finish();

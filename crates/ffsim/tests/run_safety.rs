@@ -40,6 +40,13 @@ fn a_loop_too_fast_for_its_tick_is_refused() {
     assert!(text.starts_with("fast.toml: deputy[0].control.weights: "), "{text}");
     assert!(text.contains("Nyquist") && text.contains("allow_fast_loop = true"), "{text}");
     assert!(text.contains("attitude loop"), "{text}");
+    // The numbers the user guide shows for this case.
+    assert!(
+        text.contains("fastest mode at 2.863 rad/s")
+            && text.contains("91.1% of the Nyquist")
+            && text.contains("spectral radius of 2.030"),
+        "{text}"
+    );
     // The same refusal from the checks alone (`ffsim validate`).
     assert!(matches!(ffsim::sim::preflight(&scenario), Err(SimError::Scenario(_))));
 }
@@ -174,7 +181,7 @@ fn timeout_and_interrupt_end_a_run_cleanly() {
     assert!(summary.error.unwrap().contains("safety.max_wall_s = 0.05 s"));
 
     let flag = Arc::new(AtomicBool::new(false));
-    let options = RunOptions { interrupt: Some(flag.clone()) };
+    let options = RunOptions { interrupt: Some(flag.clone()), ..Default::default() };
     let scenario = preset(Preset::FormationKeeping, |_| {});
     let summary = run_with(
         &scenario,

@@ -118,6 +118,10 @@ fn the_sample_mission() {
     assert!(m.delta_v_per_day_after_settling_m_s < 0.00055, "{m:?}");
     assert_eq!(m.settling_time_s, Some(848.0));
     assert!(summary.warnings.is_empty(), "{:?}", summary.warnings);
+    // The closest approach to the chief, at and between the boundaries
+    // (60.0845 m over the output rows only, before issue #10).
+    let closest = summary.deputies[0].min_range_m;
+    assert!(closest > 60.0842 && closest < 60.0845, "{closest}");
 }
 
 /// The relative orbit enlarged ten times over one orbit: 0.25 m RMS (the

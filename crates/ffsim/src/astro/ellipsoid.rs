@@ -4,9 +4,10 @@
 //! as the inertial z axis.
 //!
 //! Taking the inertial z axis for the Earth's pole ignores precession,
-//! nutation and polar motion since J2000 (0.4° by 2027): the surface is
-//! placed to within (a − b)·sin 2φ·0.4° ≈ 150 m — enough to tell a
-//! spacecraft that hit the ground from one in orbit, not for altimetry.
+//! nutation and polar motion since J2000 (the pole has moved 0.15°,
+//! 2.6e-3 rad, by 2026): the surface is placed to within
+//! (a − b)·sin 2φ·2.6e-3 ≈ 60 m — enough to tell a spacecraft that hit the
+//! ground from one in orbit, not for altimetry.
 
 use super::constants::{EARTH_FLATTENING, R_EARTH};
 use nalgebra::Vector3;

@@ -169,11 +169,10 @@ pub fn parse_utc(text: &str) -> Result<Epoch, TimeError> {
     let mut candidate = if has_scale { trimmed.to_string() } else { format!("{trimmed} UTC") };
     // hifitime overflows (a panic in debug builds, a wrong value in release)
     // on a year near i32::MAX and on more than 9 fractional digits.
-    let year = trimmed.strip_prefix('-').unwrap_or(trimmed);
-    if year.bytes().take_while(u8::is_ascii_digit).count() > 4 {
+    if trimmed.starts_with('-') || trimmed.bytes().take_while(u8::is_ascii_digit).count() != 4 {
         return Err(TimeError::Parse {
             text: trimmed.to_string(),
-            reason: "the year has more than 4 digits (ISO 8601 years are -9999 to 9999)".to_string(),
+            reason: "expected a four-digit year, 0000 to 9999 (YYYY-MM-DDThh:mm:ss)".to_string(),
         });
     }
     let seconds = seconds_field(&candidate);
@@ -357,6 +356,19 @@ mod tests {
         let message = parse_utc("2016-12-30T23:59:60").unwrap_err().to_string();
         assert!(message.contains("leap second") && message.contains("2016-12-30T23:59:59 UTC"), "{message}");
         assert!(parse_utc("2016-12-31T23:59:61").is_err());
+    }
+
+    /// Four-digit years only (hifitime misreads a signed or five-digit
+    /// year); an offset from UTC is converted.
+    #[test]
+    fn years_and_offsets() {
+        for text in ["-0500-03-20T12:00:00", "20260-03-20T12:00:00", "26-03-20T12:00:00", "99999999999-01-01T00:00:00"]
+        {
+            let e = parse_utc(text).unwrap_err().to_string();
+            assert!(e.contains("four-digit year"), "{text}: {e}");
+        }
+        assert_eq!(parse_utc("2026-03-20T12:00:00+02:00").unwrap(), parse_utc("2026-03-20T10:00:00").unwrap());
+        assert_eq!(parse_utc("0500-03-20T12:00:00Z").unwrap(), parse_utc("0500-03-20T12:00:00").unwrap());
     }
 
     /// `format_utc` prints the leap second as 23:59:60 and reads back exactly,

@@ -25,7 +25,10 @@ pub fn run_with(
     record: impl FnMut(&Snapshot) -> Result<(), SimError>,
 ) -> Result<RunSummary, SimError> {
     let start = Instant::now();
-    let sim = Simulation::new_with(scenario, options.interrupt.as_deref())?;
+    let sim = match &options.checks {
+        Some(checks) => Simulation::with_checks(scenario, checks.clone())?,
+        None => Simulation::new_with(scenario, options.interrupt.as_deref())?,
+    };
     sim.run(scenario, options, progress, record, start)
 }
 

@@ -47,6 +47,10 @@ use std::time::{Duration, Instant};
 pub struct RunOptions {
     /// Raised (by a Ctrl-C handler), it ends the run as `"interrupted"`.
     pub interrupt: Option<Arc<AtomicBool>>,
+    /// The checks before the run, already made on this very scenario (by
+    /// [`super::preflight`], e.g. to print their warnings first); none: the
+    /// run makes them.
+    pub checks: Option<Preflight>,
 }
 
 /// Where a run is, for a progress display.
@@ -144,7 +148,12 @@ impl Simulation {
 
     /// [`Simulation::new`], its checks stopped when `interrupt` is raised.
     pub fn new_with(scenario: &Scenario, interrupt: Option<&AtomicBool>) -> Result<Self, SimError> {
-        let checks = super::preflight::preflight_with(scenario, interrupt)?;
+        Self::with_checks(scenario, super::preflight::preflight_with(scenario, interrupt)?)
+    }
+
+    /// The simulation of `scenario` with its checks already made (`checks`:
+    /// [`super::preflight`] of this very scenario).
+    pub fn with_checks(scenario: &Scenario, checks: Preflight) -> Result<Self, SimError> {
         let (dynamics, y) = build(scenario)?;
         let integrator = Integrator::new(scenario.integrator, dynamics.dimension())
             .map_err(|source| SimError::Integrator { source })?;
