@@ -14,14 +14,13 @@
 mod common;
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
-use ffsim::astro::constants::GM_EARTH;
-use ffsim::gnc::control::{Design, SdreController, SdreSettings, SdreWeights};
-use ffsim::gnc::model::sdc::{BodyModel, IntegralStates, SdcModel, SdcOptions};
-use ffsim::gnc::model::{ActuationModel, ChiefMotion, TargetRates, TargetState};
+use ffsim::gnc::control::SdreController;
+use ffsim::gnc::model::sdc::{IntegralStates, SdcModel, SdcOptions};
+use ffsim::gnc::model::ActuationModel;
 use ffsim::scenario::presets::Preset;
 use ffsim::scenario::Scenario;
 use ffsim::sim::run;
-use nalgebra::{DVector, Matrix3, Vector3};
+use nalgebra::{DVector, Vector3};
 use std::time::Duration;
 
 fn scenario() -> Scenario {
@@ -53,24 +52,7 @@ fn one_day(c: &mut Criterion) {
 }
 
 fn sdre_update(c: &mut Criterion) {
-    let inertia = Matrix3::new(10.0, 0.2, 0.0, 0.2, 12.0, 0.1, 0.0, 0.1, 8.0);
-    let n_orb = (GM_EARTH / 7.078e6f64.powi(3)).sqrt();
-    let chief = ChiefMotion { mu: GM_EARTH, radius: 7.078e6, theta_dot: n_orb, theta_ddot: 0.0 };
-    let target = TargetState {
-        position: Vector3::new(0.0, -100.0, 0.0),
-        velocity: Vector3::zeros(),
-        acceleration: Vector3::zeros(),
-        hill_from_target: Matrix3::identity(),
-        rates: TargetRates { omega: Vector3::new(0.0, 0.0, n_orb), omega_dot: Vector3::zeros() },
-    };
-    let settings = SdreSettings {
-        design: Design::Sdre,
-        weights: SdreWeights::for_wrench(0.1, 1e-3, 0.1f64.to_radians(), 0.01f64.to_radians(), 600.0, 0.01, 1e-3),
-        update_every: 1,
-        delay: false,
-        scaling_time_s: 100.0,
-        controllability_tolerance: 1e-9,
-    };
+    let case = common::hold_point_case();
     let mut group = c.benchmark_group("sdre_update");
     group.sample_size(30).measurement_time(Duration::from_secs(3));
     let orders = [
@@ -82,12 +64,12 @@ fn sdre_update(c: &mut Criterion) {
     for integrals in orders {
         let model = SdcModel {
             mass: 120.0,
-            body: BodyModel { inertia, inertia_inverse: inertia.try_inverse().unwrap() },
+            body: case.body,
             options: SdcOptions { integrals, ..Default::default() },
             actuation: ActuationModel::ideal_wrench(),
         };
         let n = model.order();
-        let mut controller = SdreController::new(model, settings.clone()).unwrap();
+        let mut controller = SdreController::new(model, case.settings.clone()).unwrap();
         // A slowly varying error state: a few cm and arcminutes, turning.
         let state = |k: u64| {
             let phi = k as f64 * 1e-3;
@@ -98,13 +80,13 @@ fn sdre_update(c: &mut Criterion) {
             x
         };
         for k in 0..100 {
-            controller.command(k as f64, &chief, &target, &state(k));
+            controller.command(k as f64, &case.chief, &case.target, &state(k));
         }
         let mut k = 100u64;
         group.bench_function(format!("order{n}"), |b| {
             b.iter(|| {
                 k += 1;
-                black_box(controller.command(k as f64, &chief, &target, &state(k)))
+                black_box(controller.command(k as f64, &case.chief, &case.target, &state(k)))
             })
         });
     }

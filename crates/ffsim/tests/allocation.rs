@@ -13,12 +13,12 @@
 
 mod common;
 
-use ffsim::gnc::control::{SdreController, SdreSettings, SdreWeights};
-use ffsim::gnc::model::sdc::{BodyModel, IntegralStates, SdcModel, SdcOptions};
-use ffsim::gnc::model::{ActuationModel, ChiefMotion, TargetRates, TargetState};
+use ffsim::gnc::control::SdreController;
+use ffsim::gnc::model::sdc::{IntegralStates, SdcModel, SdcOptions};
+use ffsim::gnc::model::ActuationModel;
 use ffsim::scenario::presets::Preset;
 use ffsim::sim::Simulation;
-use nalgebra::{DVector, Matrix3, Vector3};
+use nalgebra::DVector;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -102,54 +102,25 @@ fn the_loop_allocates_nothing_per_tick() {
 
     // The SDRE update alone, orders 12 and 21 (six inputs), and 12 with
     // twelve inputs.
-    let inertia = Matrix3::new(10.0, 0.2, 0.0, 0.2, 12.0, 0.1, 0.0, 0.1, 8.0);
-    let n_orb = (ffsim::astro::constants::GM_EARTH / 7.078e6f64.powi(3)).sqrt();
-    let chief =
-        ChiefMotion { mu: ffsim::astro::constants::GM_EARTH, radius: 7.078e6, theta_dot: n_orb, theta_ddot: 0.0 };
-    let target = TargetState {
-        position: Vector3::new(0.0, -100.0, 0.0),
-        velocity: Vector3::zeros(),
-        acceleration: Vector3::zeros(),
-        hill_from_target: Matrix3::identity(),
-        rates: TargetRates { omega: Vector3::new(0.0, 0.0, n_orb), omega_dot: Vector3::zeros() },
-    };
-    // Twelve inputs: each wrench axis as an opposed pair.
+    let case = common::hold_point_case();
     let ideal = ActuationModel::ideal_wrench();
-    let (mut force, mut torque) = (nalgebra::Matrix3xX::zeros(12), nalgebra::Matrix3xX::zeros(12));
-    for j in 0..6 {
-        force.set_column(2 * j, &ideal.force().column(j));
-        force.set_column(2 * j + 1, &(-ideal.force().column(j)));
-        torque.set_column(2 * j, &ideal.torque().column(j));
-        torque.set_column(2 * j + 1, &(-ideal.torque().column(j)));
-    }
-    let pairs = ActuationModel::new(force, torque).unwrap();
     for (integrals, actuation) in [
         (IntegralStates::default(), ideal.clone()),
         (IntegralStates { position: true, attitude: true, position_twice: true, ..Default::default() }, ideal.clone()),
-        (IntegralStates::default(), pairs),
+        (IntegralStates::default(), common::opposed_pairs()),
     ] {
         let inputs = actuation.inputs();
         let model = SdcModel {
             mass: 120.0,
-            body: BodyModel { inertia, inertia_inverse: inertia.try_inverse().unwrap() },
+            body: case.body,
             options: SdcOptions { integrals, ..Default::default() },
             actuation,
         };
         let order = model.order();
-        let mut weights =
-            SdreWeights::for_wrench(0.1, 1e-3, 0.1f64.to_radians(), 0.01f64.to_radians(), 600.0, 0.01, 1e-3);
+        let mut settings = case.settings.clone();
         if inputs == 12 {
-            let sizes = weights.input_sizes.clone();
-            weights.input_sizes = DVector::from_iterator(12, (0..12).map(|j| sizes[j / 2]));
+            settings.weights.input_sizes = common::paired_sizes(&settings.weights.input_sizes, 1.0);
         }
-        let settings = SdreSettings {
-            design: ffsim::gnc::control::Design::Sdre,
-            weights,
-            update_every: 1,
-            delay: false,
-            scaling_time_s: 100.0,
-            controllability_tolerance: 1e-9,
-        };
         let mut controller = SdreController::new(model, settings).unwrap();
         let mut x = DVector::zeros(order);
         let step = |controller: &mut SdreController, x: &mut DVector<f64>, k: u32| {
@@ -158,7 +129,7 @@ fn the_loop_allocates_nothing_per_tick() {
             x[1] = 0.03 * phi.cos();
             x[6] = 1e-3 * phi.cos();
             x[9] = 1e-5 * phi.sin();
-            let outcome = controller.command(f64::from(k), &chief, &target, x);
+            let outcome = controller.command(f64::from(k), &case.chief, &case.target, x);
             assert!(outcome.updated && outcome.failure.is_none());
         };
         for k in 0..5 {

@@ -264,31 +264,20 @@ fn shipped_scenarios_are_valid() {
 /// command, margin and feed-forward.
 #[test]
 fn a_twelve_input_layout_flies_like_the_wrench() {
-    use ffsim::gnc::model::ActuationModel;
-    use nalgebra::{DVector, Matrix3xX};
     let six = preset(Preset::FormationKeeping, |f| {
         f.duration_s = 3600.0;
         point_mass(f);
         keplerian(f);
         control(f, 0).settling_time_s = Some(1800.0);
     });
-    let ideal = ActuationModel::ideal_wrench();
-    let (mut force, mut torque) = (Matrix3xX::zeros(12), Matrix3xX::zeros(12));
-    for j in 0..6 {
-        force.set_column(2 * j, &ideal.force().column(j));
-        force.set_column(2 * j + 1, &(-ideal.force().column(j)));
-        torque.set_column(2 * j, &ideal.torque().column(j));
-        torque.set_column(2 * j + 1, &(-ideal.torque().column(j)));
-    }
-    let pairs = ActuationModel::new(force, torque).unwrap();
+    let pairs = opposed_pairs();
     let mut twelve = six.clone();
     let deputy = &mut twelve.deputies[0];
     deputy.actuation = pairs.clone();
     let fsw = &mut deputy.control.as_mut().unwrap().flight_software;
-    let sizes = fsw.controller.weights.input_sizes.clone();
     fsw.actuation = pairs;
     fsw.controller.weights.input_sizes =
-        DVector::from_iterator(12, (0..12).map(|j| sizes[j / 2] / std::f64::consts::SQRT_2));
+        paired_sizes(&fsw.controller.weights.input_sizes, std::f64::consts::FRAC_1_SQRT_2);
     let (a, b) = (control_of(&completed(&six), 0), control_of(&completed(&twelve), 0));
     assert_eq!((a.inputs, b.inputs), (6, 12));
     let (a, b) = (a.metrics, b.metrics);

@@ -38,29 +38,36 @@ fn files(dir: &Path, out: &mut Vec<PathBuf>) {
     }
 }
 
+/// The code lines of `text`, numbered from 1, comments cut off.
+fn code_lines(text: &str) -> impl Iterator<Item = (usize, &str)> {
+    text.lines().enumerate().filter_map(|(number, line)| {
+        let code = line.trim_start();
+        (!code.starts_with("//")).then(|| (number + 1, code.split("//").next().unwrap_or("")))
+    })
+}
+
+/// The identifier at the start of `text`.
+fn identifier(text: &str) -> String {
+    text.chars().take_while(|c| c.is_alphanumeric() || *c == '_').collect()
+}
+
+/// The identifiers right after each `prefix` in `code`.
+fn names_after(code: &str, prefix: &str) -> Vec<String> {
+    code.match_indices(prefix).map(|(at, _)| identifier(&code[at + prefix.len()..])).collect()
+}
+
 /// The `crate::<name>` references on the code lines of `text`.
 fn references(text: &str) -> Vec<(usize, String)> {
     let mut out = Vec::new();
-    for (number, line) in text.lines().enumerate() {
-        let code = line.trim_start();
-        if code.starts_with("//") {
-            continue;
-        }
-        let code = code.split("//").next().unwrap_or("");
-        let mut rest = code;
-        while let Some(at) = rest.find("crate::") {
-            let after = &rest[at + "crate::".len()..];
-            let name: String = after.chars().take_while(|c| c.is_alphanumeric() || *c == '_').collect();
-            out.push((number + 1, name));
-            rest = after;
-        }
+    for (number, code) in code_lines(text) {
+        out.extend(names_after(code, "crate::").into_iter().map(|name| (number, name)));
         // `use crate::{a, b}` names several.
         if let Some(at) = code.find("crate::{") {
             let inner = &code[at + "crate::{".len()..];
             for part in inner.split([',', '}']) {
-                let name: String = part.trim().chars().take_while(|c| c.is_alphanumeric() || *c == '_').collect();
+                let name = identifier(part.trim());
                 if !name.is_empty() {
-                    out.push((number + 1, name));
+                    out.push((number, name));
                 }
             }
         }
@@ -141,18 +148,8 @@ const GNC_ALLOWED: &[(&str, &[&str])] = &[
 /// and `super::…::x` resolved against the path.
 fn gnc_references(text: &str, module: &[String]) -> Vec<(usize, String)> {
     let mut out = Vec::new();
-    for (number, line) in text.lines().enumerate() {
-        let code = line.trim_start();
-        if code.starts_with("//") {
-            continue;
-        }
-        let code = code.split("//").next().unwrap_or("");
-        let mut rest = code;
-        while let Some(at) = rest.find("crate::gnc::") {
-            let after = &rest[at + "crate::gnc::".len()..];
-            out.push((number + 1, after.chars().take_while(|c| c.is_alphanumeric() || *c == '_').collect()));
-            rest = after;
-        }
+    for (number, code) in code_lines(text) {
+        out.extend(names_after(code, "crate::gnc::").into_iter().map(|name| (number, name)));
         let mut rest = code;
         while let Some(at) = rest.find("super::") {
             // A whole chain super::super::…::name, not a tail of one.
@@ -166,9 +163,9 @@ fn gnc_references(text: &str, module: &[String]) -> Vec<(usize, String)> {
                 path.pop();
                 after = tail;
             }
-            let name: String = after.chars().take_while(|c| c.is_alphanumeric() || *c == '_').collect();
+            let name = identifier(after);
             if path.len() == 1 && path[0] == "gnc" && !name.is_empty() {
-                out.push((number + 1, name));
+                out.push((number, name));
             }
             rest = after;
         }

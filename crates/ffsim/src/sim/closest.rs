@@ -53,19 +53,20 @@ pub(super) fn ranges_on_segment<'a>(
     })
 }
 
-/// Sixteen evenly spaced fractions of a segment, the last one 1.
-pub(super) const SIXTEENTHS: [f64; 16] = {
-    let mut f = [0.0; 16];
+/// `N` evenly spaced fractions of a segment, k/N for k = 1..=N (the last 1).
+const fn evenly_spaced<const N: usize>() -> [f64; N] {
+    let mut f = [0.0; N];
     let mut k = 0;
-    while k < 16 {
-        f[k] = (k + 1) as f64 / 16.0;
+    while k < N {
+        f[k] = (k + 1) as f64 / N as f64;
         k += 1;
     }
     f
-};
+}
 
-/// Eight evenly spaced fractions of a segment, the last one 1.
-pub(super) const EIGHTHS: [f64; 8] = [0.125, 0.25, 0.375, 0.5, 0.625, 0.75, 0.875, 1.0];
+/// Sixteen and eight evenly spaced fractions of a segment.
+pub(super) const SIXTEENTHS: [f64; 16] = evenly_spaced();
+pub(super) const EIGHTHS: [f64; 8] = evenly_spaced();
 
 #[cfg(test)]
 mod tests {
@@ -104,5 +105,6 @@ mod tests {
             (Vector3::new(-5.0, 0.0, -3.0), Vector3::new(10.0, -1.0, 0.0))
         );
         assert_eq!((SIXTEENTHS[0], SIXTEENTHS[15]), (0.0625, 1.0));
+        assert_eq!(EIGHTHS, [0.125, 0.25, 0.375, 0.5, 0.625, 0.75, 0.875, 1.0]);
     }
 }

@@ -418,13 +418,8 @@ fn target_paths(
         controlled.iter().flat_map(|(_, _, c)| c.guidance.events().into_iter().map(|e| e.time_s)).collect();
     let mut previous: Vec<Option<PathSample>> = vec![None; controlled.len()];
     let mut current: Vec<PathSample> = Vec::with_capacity(controlled.len());
-    let refuse = |index: usize, detail: String| {
-        SimError::Scenario(ScenarioError::new(
-            &scenario.source,
-            format!("deputy[{index}].guidance.translation"),
-            detail,
-        ))
-    };
+    let refuse = |key: String, detail: String| SimError::Scenario(ScenarioError::new(&scenario.source, key, detail));
+    let translation = |index: usize| format!("deputy[{index}].guidance.translation");
     let max_range = scenario.safety.max_range_m;
     for (count, (t, at_event)) in sample_times(step, end, events).enumerate() {
         if count % 1024 == 0 && interrupt.is_some_and(|f| f.load(Ordering::Relaxed)) {
@@ -447,16 +442,12 @@ fn target_paths(
                 return Ok(());
             };
             let target = g.evaluate(t, &view).map_err(|e| {
-                SimError::Scenario(ScenarioError::new(
-                    &scenario.source,
-                    guidance_key(*index, &e),
-                    format!("the target cannot be evaluated at t = {t:.1} s: {e}"),
-                ))
+                refuse(guidance_key(*index, &e), format!("the target cannot be evaluated at t = {t:.1} s: {e}"))
             })?;
             let range = target.position.norm();
             if range > max_range {
                 return Err(refuse(
-                    *index,
+                    translation(*index),
                     format!(
                         "the target is {range:.3} m from the chief at t = {t:.1} s, beyond safety.max_range_m = {max_range} m: the run would stop there"
                     ),
@@ -477,7 +468,7 @@ fn target_paths(
                 let range = at(a).norm();
                 if range < radius {
                     return Err(refuse(
-                        controlled[a].0,
+                        translation(controlled[a].0),
                         format!(
                             "the target passes {range:.3} m from the chief at t = {when:.1} s, inside safety.keep_out_radius_m = {radius} m (a relative orbit whose along-track excursion reaches the chief?)"
                         ),
@@ -487,7 +478,7 @@ fn target_paths(
                     let range = (at(a) - at(b)).norm();
                     if range < radius {
                         return Err(refuse(
-                            controlled[b].0,
+                            translation(controlled[b].0),
                             format!(
                                 "its target passes {range:.3} m from {}'s target at t = {when:.1} s, inside safety.keep_out_radius_m = {radius} m",
                                 controlled[a].1

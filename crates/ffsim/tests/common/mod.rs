@@ -2,6 +2,10 @@
 //! scenarios ([`ffsim::scenario::presets`]) edited as values, never as text.
 #![allow(dead_code)]
 
+use ffsim::astro::constants::GM_EARTH;
+use ffsim::gnc::control::{Design, SdreSettings, SdreWeights};
+use ffsim::gnc::model::sdc::BodyModel;
+use ffsim::gnc::model::{ActuationModel, ChiefMotion, TargetRates, TargetState};
 use ffsim::scenario::presets::Preset;
 use ffsim::scenario::schema::{
     ControlSection, GravityKind, GravitySection, ModelGravityKind, ScenarioFile, TranslationKind,
@@ -9,6 +13,7 @@ use ffsim::scenario::schema::{
 use ffsim::scenario::{validate, Scenario};
 use ffsim::sim::summary::ControlSummary;
 use ffsim::sim::{run, RunStatus, RunSummary};
+use nalgebra::{DVector, Matrix3, Matrix3xX, Vector3};
 
 /// A shipped scenario, edited.
 pub fn preset(preset: Preset, edit: impl FnOnce(&mut ScenarioFile)) -> Scenario {
@@ -60,3 +65,58 @@ pub fn control_of(summary: &RunSummary, k: usize) -> ControlSummary {
 
 /// One arcsecond, rad.
 pub const ARCSEC: f64 = std::f64::consts::PI / 180.0 / 3600.0;
+
+/// Twelve inputs: each axis of the ideal wrench as an opposed pair
+/// (D = [d, −d] per axis, and G likewise).
+pub fn opposed_pairs() -> ActuationModel {
+    let ideal = ActuationModel::ideal_wrench();
+    let (mut force, mut torque) = (Matrix3xX::zeros(12), Matrix3xX::zeros(12));
+    for j in 0..6 {
+        force.set_column(2 * j, &ideal.force().column(j));
+        force.set_column(2 * j + 1, &(-ideal.force().column(j)));
+        torque.set_column(2 * j, &ideal.torque().column(j));
+        torque.set_column(2 * j + 1, &(-ideal.torque().column(j)));
+    }
+    ActuationModel::new(force, torque).expect("the pairs span force and torque")
+}
+
+/// `sizes` of the six wrench inputs, each repeated for its opposed pair
+/// ([`opposed_pairs`]) and multiplied by `scale`.
+pub fn paired_sizes(sizes: &DVector<f64>, scale: f64) -> DVector<f64> {
+    DVector::from_iterator(12, (0..12).map(|j| sizes[j / 2] * scale))
+}
+
+/// The SDRE update case of the tick benchmark and the allocation test: the
+/// sample mission's deputy body, a hold point 100 m behind a circular chief
+/// at 7078 km, the shipped weights with a 100 s scaling time.
+pub struct HoldPointCase {
+    pub body: BodyModel,
+    pub chief: ChiefMotion,
+    pub target: TargetState,
+    pub settings: SdreSettings,
+}
+
+pub fn hold_point_case() -> HoldPointCase {
+    let inertia = Matrix3::new(10.0, 0.2, 0.0, 0.2, 12.0, 0.1, 0.0, 0.1, 8.0);
+    let radius = 7.078e6f64;
+    let n_orb = (GM_EARTH / radius.powi(3)).sqrt();
+    HoldPointCase {
+        body: BodyModel { inertia, inertia_inverse: inertia.try_inverse().expect("a positive definite inertia") },
+        chief: ChiefMotion { mu: GM_EARTH, radius, theta_dot: n_orb, theta_ddot: 0.0 },
+        target: TargetState {
+            position: Vector3::new(0.0, -100.0, 0.0),
+            velocity: Vector3::zeros(),
+            acceleration: Vector3::zeros(),
+            hill_from_target: Matrix3::identity(),
+            rates: TargetRates { omega: Vector3::new(0.0, 0.0, n_orb), omega_dot: Vector3::zeros() },
+        },
+        settings: SdreSettings {
+            design: Design::Sdre,
+            weights: SdreWeights::for_wrench(0.1, 1e-3, 0.1f64.to_radians(), 0.01f64.to_radians(), 600.0, 0.01, 1e-3),
+            update_every: 1,
+            delay: false,
+            scaling_time_s: 100.0,
+            controllability_tolerance: 1e-9,
+        },
+    }
+}

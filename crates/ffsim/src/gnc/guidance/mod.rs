@@ -249,12 +249,6 @@ impl Guidance {
         }
     }
 
-    /// The translation target alone at time `t` (the keep-out check of the
-    /// target path needs no attitude).
-    pub fn translation(&mut self, t: f64, chief: &ChiefState) -> Result<RelativeState, GuidanceError> {
-        self.translation.evaluate(t, chief)
-    }
-
     /// Propagate the J2-free targets from now on in RK4 steps of at most
     /// `step_s` (coarser than the flight software's 1 s: for a check that
     /// samples the path, e.g. the keep-out check before a run).
