@@ -12,8 +12,8 @@
 //!
 //! at (n, m) = (12, 6) and (21, 6).
 //!
-//! The problems come from a local xorshift64* generator that
-//! `bench/peers/care_peers.py` implements bit for bit, so that scipy and SLICOT
+//! The problems come from the tests' xorshift64* generator
+//! (`tests/common`) that `bench/peers/care_peers.py` implements bit for bit, so that scipy and SLICOT
 //! (slycot) are timed on exactly the same matrices; both print a checksum of the
 //! problems to prove it. Run them side by side:
 //!
@@ -24,6 +24,10 @@
 //!
 //! See `bench/peers/README.md`.
 
+#[path = "../tests/common/mod.rs"]
+mod common;
+
+use common::Rng;
 use criterion::{black_box, BenchmarkId, Criterion};
 use nalgebra::DMatrix;
 use riccati::care::{control_weight, normalised_residual, solve_care};
@@ -34,41 +38,8 @@ use std::time::Duration;
 /// (n, m) of the benchmarked problems.
 const SIZES: [(usize, usize); 2] = [(12, 6), (21, 6)];
 
-/// √(3/4): the sum of four uniforms on [−1, 1) scaled to unit variance.
-const IRWIN_HALL_SCALE: f64 = 0.8660254037844386;
-
 /// Relative size of the perturbation of A between two consecutive problems.
 const PERTURBATION: f64 = 1e-3;
-
-/// xorshift64*, uniform in [−1, 1). Mirrored bit for bit by `Rng` in
-/// `bench/peers/care_peers.py`: change both or neither.
-struct Rng(u64);
-
-impl Rng {
-    fn new(seed: u64) -> Self {
-        Self(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1)
-    }
-
-    fn uniform(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        let bits = self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11;
-        2.0 * (bits as f64 / (1u64 << 53) as f64) - 1.0
-    }
-
-    /// Roughly standard normal (Irwin–Hall, four terms): plain arithmetic only,
-    /// so that Python reproduces it exactly (no libm).
-    fn normalish(&mut self) -> f64 {
-        let s = self.uniform() + self.uniform() + self.uniform() + self.uniform();
-        s * IRWIN_HALL_SCALE
-    }
-
-    /// Row-major draws, `rows × cols`.
-    fn uniform_rows(&mut self, rows: usize, cols: usize) -> Vec<f64> {
-        (0..rows * cols).map(|_| self.uniform()).collect()
-    }
-}
 
 /// One benchmark problem, all matrices row-major `Vec`s first (the order in
 /// which they are drawn and hashed), then as nalgebra matrices.

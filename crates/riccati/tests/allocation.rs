@@ -18,6 +18,9 @@
 //! state of an SDRE loop moves: A_k = A + s_k A₁, B_k = B + 0.3 s_k B₁, with a
 //! smooth s_k.
 
+mod common;
+
+use common::Rng;
 use nalgebra::DMatrix;
 use riccati::care::{control_weight, solve_care_g, Diagnostics, Method};
 use riccati::newton::{NewtonOptions, WarmCare};
@@ -81,33 +84,6 @@ fn allocations_in<T>(f: impl FnOnce() -> T) -> (T, usize) {
     (value, ALLOCATIONS.load(Ordering::Relaxed) - before)
 }
 
-/// xorshift64*, uniform in [−1, 1): the generator of `benches/care.rs`.
-struct Rng(u64);
-
-impl Rng {
-    fn new(seed: u64) -> Self {
-        Self(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1)
-    }
-
-    fn uniform(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        let bits = self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11;
-        2.0 * (bits as f64 / (1u64 << 53) as f64) - 1.0
-    }
-
-    /// Roughly standard normal (Irwin–Hall, four terms).
-    fn normalish(&mut self) -> f64 {
-        let s = self.uniform() + self.uniform() + self.uniform() + self.uniform();
-        s * 0.8660254037844386
-    }
-
-    fn matrix(&mut self, rows: usize, cols: usize, mut draw: impl FnMut(&mut Self) -> f64) -> DMatrix<f64> {
-        DMatrix::from_row_iterator(rows, cols, (0..rows * cols).map(|_| draw(self)).collect::<Vec<_>>())
-    }
-}
-
 /// One problem of the sequence: A, G = B R⁻¹ Bᵀ (Q is shared).
 struct Problem {
     a: DMatrix<f64>,
@@ -118,14 +94,14 @@ struct Problem {
 fn sequence(n: usize, m: usize, steps: usize) -> (DMatrix<f64>, Vec<Problem>) {
     let mut rng = Rng::new(1000 * n as u64 + m as u64);
     let scale = 1.0 / (n as f64).sqrt();
-    let a = rng.matrix(n, n, |r| r.normalish() * scale);
-    let b = rng.matrix(n, m, Rng::uniform);
-    let c = rng.matrix(n, n, Rng::uniform);
+    let a = rng.matrix_by_rows(n, n, |r| r.normalish() * scale);
+    let b = rng.matrix_by_rows(n, m, Rng::uniform);
+    let c = rng.matrix_by_rows(n, n, Rng::uniform);
     let q = c.transpose() * &c + DMatrix::identity(n, n) * 0.1;
-    let d = rng.matrix(m, m, Rng::uniform);
+    let d = rng.matrix_by_rows(m, m, Rng::uniform);
     let r = d.transpose() * &d + DMatrix::identity(m, m) * 0.5;
-    let a1 = rng.matrix(n, n, |r| r.normalish() * scale);
-    let b1 = rng.matrix(n, m, Rng::uniform);
+    let a1 = rng.matrix_by_rows(n, n, |r| r.normalish() * scale);
+    let b1 = rng.matrix_by_rows(n, m, Rng::uniform);
     let problems = (0..steps)
         .map(|k| {
             // Slow and smooth, with a trend: the reference Schur form is

@@ -28,33 +28,15 @@
 // `!(x <= bound)` is deliberate: a NaN must fail the check.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+mod common;
+
+use common::Rng;
 use nalgebra::DMatrix;
 use riccati::care::solve_care;
 use std::time::Instant;
 
 /// Normalised residual allowed (issue requirement).
 const RESIDUAL_TOLERANCE: f64 = 1e-12;
-
-/// xorshift64*, uniform in [−1, 1). Local so that the test does not depend on the crate's helpers.
-struct Rng(u64);
-
-impl Rng {
-    fn new(seed: u64) -> Self {
-        Self(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1)
-    }
-
-    fn uniform(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        let bits = self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11;
-        2.0 * (bits as f64 / (1u64 << 53) as f64) - 1.0
-    }
-
-    fn matrix(&mut self, rows: usize, cols: usize) -> DMatrix<f64> {
-        DMatrix::from_fn(rows, cols, |_, _| self.uniform())
-    }
-}
 
 /// Real parts of the eigenvalues from nalgebra's real Schur form.
 fn eigenvalue_real_parts(m: &DMatrix<f64>) -> Vec<f64> {
@@ -86,7 +68,7 @@ struct Problem {
 fn problem(rng: &mut Rng, case: usize, n: usize, m: usize) -> Problem {
     // Spectrum of the random part, then a shift leaving the `wanted` right-most eigenvalues unstable
     // (a complex pair is never split) and the others stable.
-    let raw = rng.matrix(n, n) * (3.0 / n as f64).sqrt();
+    let raw = rng.uniform_by_columns(n, n) * (3.0 / n as f64).sqrt();
     let mut re = eigenvalue_real_parts(&raw);
     re.sort_by(|x, y| y.total_cmp(x));
     let wanted = (3 * m).min(n / 2).max(1);
@@ -100,10 +82,10 @@ fn problem(rng: &mut Rng, case: usize, n: usize, m: usize) -> Problem {
         a[(i, i)] -= shift;
     }
     let unstable = eigenvalue_real_parts(&a).iter().filter(|&&re| re >= 0.0).count();
-    let b = rng.matrix(n, m);
+    let b = rng.uniform_by_columns(n, m);
     let p = 1 + case % n;
-    let c = rng.matrix(p, n);
-    let l = rng.matrix(m, m);
+    let c = rng.uniform_by_columns(p, n);
+    let l = rng.uniform_by_columns(m, m);
     let scales = [1e-2, 1.0, 1e2];
     let (s_q, s_r) = (scales[case % 3], scales[(case / 3) % 3]);
     let q = (c.transpose() * &c + DMatrix::identity(n, n) * 1e-3) * s_q;
