@@ -4,6 +4,10 @@
 //!   zonal J2..J6 truth by Prince–Dormand 8(7), the SDRE gain updated at every
 //!   1 Hz tick — through `ffsim::sim::run` (no output files). The run's own
 //!   breakdown (truth, SDC model, gain updates, rest) is printed once.
+//! - `one_day_feep`, `one_day_cold_gas` (issue #11): the same mission flown
+//!   by twelve FEEP thrusters (throttled, lagged, noisy) and by twelve
+//!   pulsed cold-gas thrusters (pulse-width modulated: every valve closing
+//!   an integration boundary), `scenarios/leo-formation-keeping-{feep,cold-gas}.toml`.
 //! - `sdre_update/order`: one tick of `SdreController::command` with a gain
 //!   update, orders 12, 15, 18, 21, along a slowly varying error state (the
 //!   warm start's steady state).
@@ -48,6 +52,17 @@ fn one_day(c: &mut Criterion) {
     let mut group = c.benchmark_group("closed_loop");
     group.sample_size(10).measurement_time(Duration::from_secs(15));
     group.bench_function("one_day", |b| b.iter(|| black_box(run(&scenario, |_| Ok(())).unwrap())));
+    for (name, preset) in
+        [("one_day_feep", Preset::FormationKeepingFeep), ("one_day_cold_gas", Preset::FormationKeepingColdGas)]
+    {
+        let thrusters = common::preset(preset, |_| {});
+        let summary = run(&thrusters, |_| Ok(())).unwrap();
+        println!(
+            "{name}: {:.3} s wall; truth {:.3} s; {} integrator steps",
+            summary.wall_time_s, summary.wall_time_truth_s, summary.integrator.accepted_steps
+        );
+        group.bench_function(name, |b| b.iter(|| black_box(run(&thrusters, |_| Ok(())).unwrap())));
+    }
     group.finish();
 }
 

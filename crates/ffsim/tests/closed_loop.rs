@@ -86,7 +86,7 @@ fn zero_torque_authority_is_reported() {
             point_mass(f);
             keplerian(f);
             let c = control(f, 0);
-            c.weights.torque_n_m = 0.0;
+            c.weights.torque_n_m = Some(0.0);
             c.update_every = Some(10);
             c.fail_on_gain_failure = fail;
         }

@@ -8,16 +8,11 @@
 
 mod common;
 
-use ffsim::astro::constants::GM_EARTH;
-use ffsim::astro::rotation::{Dcm, Mrp};
-use ffsim::gnc::guidance::Guidance;
-use ffsim::gnc::model::ChiefState;
 use ffsim::random::SeededRng;
 use ffsim::scenario::presets::Preset;
-use ffsim::scenario::schema::{AttitudeReferenceKind, ScenarioFile};
-use ffsim::scenario::{validate, Scenario};
+use ffsim::scenario::schema::ScenarioFile;
 use ffsim::sim::{run, RunStatus};
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::Vector3;
 
 const CASES: usize = 200;
 const DURATION_S: f64 = 2000.0;
@@ -33,46 +28,10 @@ fn base() -> ScenarioFile {
     })
 }
 
-/// The target at the epoch and the chief's Hill frame rate there (the same
-/// for every case).
-fn target_at_epoch(base: &ScenarioFile) -> (ffsim::gnc::model::TargetState, Vector3<f64>) {
-    let plain = validate(base.clone(), "leo-formation-keeping.toml").unwrap();
-    let (position, velocity) = plain.chief.elements.to_cartesian(GM_EARTH).unwrap();
-    let chief = ChiefState::keplerian(GM_EARTH, position, velocity).view().unwrap();
-    let config = &plain.deputies[0].control.as_ref().unwrap().flight_software.guidance;
-    (Guidance::new(config).evaluate(0.0, &chief).unwrap(), chief.hill.angular_velocity_hill)
-}
-
-/// The base scenario with deputy 0 started at the target plus the given
-/// errors (position, attitude about `axis` by `angle`, rate).
-fn dispersed(
-    base: &ScenarioFile,
-    at_epoch: &(ffsim::gnc::model::TargetState, Vector3<f64>),
-    e_p: Vector3<f64>,
-    axis: Vector3<f64>,
-    angle: f64,
-    e_w: Vector3<f64>,
-) -> Scenario {
-    let (target, hill_rate) = at_epoch;
-    // [BT] for the error rotation, [BH] = [BT][TH]; rates relative to H.
-    let bt = *Mrp::from_vector(axis.normalize() * (angle / 4.0).tan()).to_dcm().matrix();
-    let th: Matrix3<f64> = target.hill_from_target.transpose();
-    let bh = bt * th;
-    let omega_th = target.rates.omega - th * hill_rate;
-    let mut file = base.clone();
-    let deputy = &mut file.deputies[0];
-    deputy.position_hill_m = (target.position + e_p).as_slice().to_vec();
-    deputy.velocity_hill_m_s = target.velocity.as_slice().to_vec();
-    deputy.attitude.reference = AttitudeReferenceKind::Hill;
-    deputy.attitude.mrp = Some(Mrp::from_dcm(&Dcm::from_matrix_unchecked(bh)).vector().as_slice().to_vec());
-    deputy.attitude.angular_velocity_deg_s = Some((bt * omega_th + e_w).map(f64::to_degrees).as_slice().to_vec());
-    validate(file, "leo-formation-keeping.toml").unwrap()
-}
-
 #[test]
 fn every_dispersed_case_settles() {
     let base = base();
-    let at_epoch = target_at_epoch(&base);
+    let at_epoch = common::target_at_epoch(&base);
     let mut rng = SeededRng::new(0x5eed_0fd1_5e75_1234);
     let cases: Vec<_> = (0..CASES)
         .map(|_| {
@@ -80,7 +39,8 @@ fn every_dispersed_case_settles() {
             let axis = rng.vector(1.0);
             let angle = (rng.symmetric() * 0.5 + 0.5) * 30f64.to_radians();
             let e_w = rng.vector(1f64.to_radians());
-            dispersed(&base, &at_epoch, e_p, axis, angle, e_w)
+            let errors = common::InitialErrors { position: e_p, velocity: Vector3::zeros(), axis, angle, rate: e_w };
+            common::dispersed(&base, &at_epoch, &errors)
         })
         .collect();
     let results: Vec<(usize, Option<f64>, f64, f64)> = std::thread::scope(|scope| {

@@ -48,6 +48,7 @@ fn translating(position: Vector3<f64>, velocity: Vector3<f64>) -> SpacecraftTrut
         attitude: Quaternion::identity(),
         angular_velocity_body: Vector3::zeros(),
         mass_kg: 100.0,
+        propellant_kg: 0.0,
     }
 }
 
@@ -139,8 +140,15 @@ fn quaternion_run(sample: f64) -> Vec<(f64, Quaternion, Vector3<f64>)> {
     let forces: Vec<Box<dyn ForceModel>> = vec![Box::new(Gravity::point_mass(GM_EARTH))];
     let mut dynamics = FormationDynamics::new(vec![spacecraft("tumbler", tumbling_inertia())], forces, Vec::new(), 0.0);
     let mut y = vec![0.0; STATE_SIZE];
-    SpacecraftTruth { position: r, velocity: v, attitude: q0, angular_velocity_body: w0, mass_kg: 100.0 }
-        .write(&mut y, 0);
+    SpacecraftTruth {
+        position: r,
+        velocity: v,
+        attitude: q0,
+        angular_velocity_body: w0,
+        mass_kg: 100.0,
+        propellant_kg: 0.0,
+    }
+    .write(&mut y, 0);
     let (rtol, atol) = attitude_tolerances();
     let mut integrator = pd87(rtol, atol, STATE_SIZE);
     let steps = (TUMBLE_DURATION / sample).round() as usize;

@@ -23,7 +23,7 @@ fn too_fast(allow: bool) -> ScenarioFile {
         f.duration_s = 3600.0;
         point_mass(f);
         keplerian(f);
-        control(f, 0).weights.torque_n_m = 4e-3;
+        control(f, 0).weights.torque_n_m = Some(4e-3);
         control(f, 0).allow_fast_loop = allow;
     })
 }
@@ -229,8 +229,8 @@ fn attitude_design(zeta: Option<f64>, period_s: f64) -> ffsim::scenario::Scenari
             // Per axis (σ ≈ θ/4): ω_n² = τ_s/(J θ_s) and, with
             // k_d² = τ_s²/ω_s² + 2 k_p J, 2ζω_n J = k_d, i.e.
             // ω_s = τ_s / (J ω_n √(4ζ² − 2)) (no rate weight at ζ = 1/√2).
-            let (j, torque, omega_n) = (7.99, 1e-3, 1.0);
-            c.weights.torque_n_m = torque;
+            let (j, torque, omega_n) = (7.99, 1e-3f64, 1.0);
+            c.weights.torque_n_m = Some(torque);
             c.weights.attitude_deg = (torque / (j * omega_n * omega_n)).to_degrees();
             let shape = 4.0 * zeta * zeta - 2.0;
             c.weights.rate_deg_s =

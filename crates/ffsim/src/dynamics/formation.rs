@@ -7,14 +7,18 @@
 //!   central term loses no digits.
 //! - Every spacecraft: quaternion kinematics and Euler's equation with the
 //!   sum of the torque models; mass as a state, ṁ the sum of the force
-//!   models' mass rates ([`ForceModel::mass_rate`]; none yet).
+//!   models' mass rates ([`ForceModel::mass_rate`]; none yet) and of the
+//!   thrusters' propellant flow ([`FormationDynamics::set_mass_rate`]).
 //! - Control: a wrench (force and torque in body axes, held constant between
 //!   control ticks, [`FormationDynamics::set_wrench`]) on any spacecraft. The
 //!   force turns with the spacecraft's own attitude within a step,
 //!   `a_u = [NB] F / m`; a deputy's relative equation gets `a_u,d − a_u,c`.
 //!
 //! State layout: [`STATE_SIZE`] numbers per spacecraft, chief first:
-//! `[r or δr (3), v or δv (3), q_BN (4), ω_body (3), m (1)]`.
+//! `[r or δr (3), v or δv (3), q_BN (4), ω_body (3), m₀ (1), Δm (1)]`: the
+//! mass is `m₀ − Δm` with m₀ the mass at the epoch (constant) and Δm the
+//! propellant spent, integrated from zero so that small flows keep their
+//! digits (added to a 100 kg mass, a 1e-9 kg step would keep five).
 
 use super::integrator::{DerivativeError, OdeSystem};
 use super::rigid_body::angular_acceleration;
@@ -23,12 +27,13 @@ use crate::env::{ForceModel, SpacecraftState, TorqueModel};
 use nalgebra::{Matrix3, Vector3, Vector4};
 
 /// Numbers per spacecraft in the flat state vector.
-pub const STATE_SIZE: usize = 14;
+pub const STATE_SIZE: usize = 15;
 const POS: usize = 0;
 const VEL: usize = 3;
 const QUAT: usize = 6;
 const RATE: usize = 10;
 const MASS: usize = 13;
+const SPENT: usize = 14;
 
 /// Quaternions are renormalised after a step when their norm is off by more than this.
 const QUATERNION_NORM_TOLERANCE: f64 = 1e-12;
@@ -57,6 +62,8 @@ pub struct SpacecraftTruth {
     pub angular_velocity_body: Vector3<f64>,
     /// kg.
     pub mass_kg: f64,
+    /// Propellant spent since the epoch, kg (`mass_kg` includes it).
+    pub propellant_kg: f64,
 }
 
 impl SpacecraftTruth {
@@ -68,7 +75,8 @@ impl SpacecraftTruth {
             velocity: Vector3::new(s[VEL], s[VEL + 1], s[VEL + 2]),
             attitude: Quaternion::from_vector(Vector4::new(s[QUAT], s[QUAT + 1], s[QUAT + 2], s[QUAT + 3])),
             angular_velocity_body: Vector3::new(s[RATE], s[RATE + 1], s[RATE + 2]),
-            mass_kg: s[MASS],
+            mass_kg: s[MASS] - s[SPENT],
+            propellant_kg: s[SPENT],
         }
     }
 
@@ -79,7 +87,8 @@ impl SpacecraftTruth {
         s[VEL..VEL + 3].copy_from_slice(self.velocity.as_slice());
         s[QUAT..QUAT + 4].copy_from_slice(self.attitude.vector().as_slice());
         s[RATE..RATE + 3].copy_from_slice(self.angular_velocity_body.as_slice());
-        s[MASS] = self.mass_kg;
+        s[MASS] = self.mass_kg + self.propellant_kg;
+        s[SPENT] = self.propellant_kg;
     }
 }
 
@@ -93,6 +102,8 @@ pub struct FormationDynamics {
     epoch_tt_seconds: f64,
     /// Applied wrench per spacecraft: body force (N), body torque (N·m).
     wrenches: Vec<[Vector3<f64>; 2]>,
+    /// The thrusters' mass rate per spacecraft, kg/s.
+    mass_rates: Vec<f64>,
 }
 
 impl FormationDynamics {
@@ -104,7 +115,8 @@ impl FormationDynamics {
         epoch_tt_seconds: f64,
     ) -> Self {
         let wrenches = vec![[Vector3::zeros(); 2]; bodies.len()];
-        Self { bodies, forces, torques, epoch_tt_seconds, wrenches }
+        let mass_rates = vec![0.0; bodies.len()];
+        Self { bodies, forces, torques, epoch_tt_seconds, wrenches, mass_rates }
     }
 
     /// The force models' names, in order (for the summary).
@@ -126,6 +138,12 @@ impl FormationDynamics {
     /// from now on (until the next call).
     pub fn set_wrench(&mut self, index: usize, force_body: Vector3<f64>, torque_body: Vector3<f64>) {
         self.wrenches[index] = [force_body, torque_body];
+    }
+
+    /// The mass rate of spacecraft `index`'s thrusters (kg/s, ≤ 0 when
+    /// spending propellant) from now on (until the next call).
+    pub fn set_mass_rate(&mut self, index: usize, mass_rate_kg_s: f64) {
+        self.mass_rates[index] = mass_rate_kg_s;
     }
 
     /// The control acceleration of spacecraft `index`, ECI: `[NB] F / m`.
@@ -218,7 +236,7 @@ impl OdeSystem for FormationDynamics {
             let own = SpacecraftTruth::read(y, index);
             let state = if index == 0 { chief_state } else { self.spacecraft_state(t, y, index) };
             let mut acceleration = Vector3::zeros();
-            let mut mass_rate = 0.0;
+            let mut mass_rate = self.mass_rates[index];
             for force in &self.forces {
                 let rate = force.mass_rate(&state);
                 if !rate.is_finite() {
@@ -248,7 +266,8 @@ impl OdeSystem for FormationDynamics {
             d[VEL..VEL + 3].copy_from_slice(acceleration.as_slice());
             d[QUAT..QUAT + 4].copy_from_slice(q_dot.as_slice());
             d[RATE..RATE + 3].copy_from_slice(omega_dot.as_slice());
-            d[MASS] = mass_rate;
+            d[MASS] = 0.0;
+            d[SPENT] = -mass_rate;
         }
         Ok(())
     }
@@ -297,6 +316,7 @@ mod tests {
             attitude: Quaternion::identity(),
             angular_velocity_body: Vector3::zeros(),
             mass_kg: 500.0,
+            propellant_kg: 0.0,
         };
         let deputy = SpacecraftTruth {
             position: Vector3::new(0.0, -100.0, 0.0),
@@ -304,6 +324,7 @@ mod tests {
             attitude: q,
             angular_velocity_body: Vector3::zeros(),
             mass_kg: 100.0,
+            propellant_kg: 0.0,
         };
         chief.write(&mut y, 0);
         deputy.write(&mut y, 1);

@@ -323,6 +323,18 @@ impl FlightSoftware {
         self.tick_failure.as_ref()
     }
 
+    /// Count `kg` of propellant spent by the firing it commanded: its mass
+    /// model decreases by it (from the next tick's design on). Its own
+    /// estimate: the nominal thrusts and on-times, not what the hardware
+    /// delivered. A mass that would not stay positive is kept as it was.
+    pub fn spend_propellant(&mut self, kg: f64) {
+        let mass = self.constants.mass_kg - kg;
+        if kg > 0.0 && mass > 0.0 {
+            self.constants.mass_kg = mass;
+            self.controller.set_mass(mass);
+        }
+    }
+
     /// Ticks made.
     pub fn ticks(&self) -> u64 {
         self.ticks

@@ -168,6 +168,7 @@ impl DeputySection {
             attitude: Default::default(),
             guidance: None,
             control: None,
+            actuators: None,
         }
     }
 }

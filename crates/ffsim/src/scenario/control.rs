@@ -7,7 +7,7 @@
 use super::checker::Checker;
 use super::schema::{
     AttitudeTargetKind, ControlSection, DesignKind, GuidanceSection, IntegralKind, ModelGravityKind, ModelSection,
-    TranslationKind, TranslationSection,
+    TranslationKind, TranslationSection, WeightsSection,
 };
 use super::{DeputyControl, MetricsSettings, ScenarioError, Spacecraft};
 use crate::astro::constants::R_EARTH;
@@ -30,8 +30,10 @@ pub(super) struct Defaults<'a> {
     pub mu_m3_s2: f64,
     /// The deputy as built.
     pub spacecraft: &'a Spacecraft,
-    /// Its actuators.
+    /// The flight software's model of its actuators.
     pub actuation: &'a ActuationModel,
+    /// Whether its inputs are thruster-pair levels (`thrust_n` weights).
+    pub coupled: bool,
     /// The tick period, s.
     pub period_s: f64,
 }
@@ -257,15 +259,19 @@ pub(super) fn deputy_control(
     };
     let w = &control.weights;
     let wk = |field: &str| format!("{key}.control.weights.{field}");
-    let weights = SdreWeights::for_wrench(
+    let (force_n, torque_n_m, thrust_n) = input_sizes(c, key, w, defaults.coupled)?;
+    let mut weights = SdreWeights::for_wrench(
         c.positive(&wk("position_m"), w.position_m, "a position error size in m")?,
         c.positive(&wk("velocity_m_s"), w.velocity_m_s, "a velocity error size in m/s")?,
         attitude_size(c, &wk("attitude_deg"), w.attitude_deg)?,
         c.positive(&wk("rate_deg_s"), w.rate_deg_s, "a rate error size in deg/s")?.to_radians(),
         c.positive(&wk("integral_time_s"), w.integral_time_s.unwrap_or(DEFAULT_INTEGRAL_TIME_S), "a time in s")?,
-        c.non_negative(&wk("force_n"), w.force_n, "a force size in N (0: no force authority)")?,
-        c.non_negative(&wk("torque_n_m"), w.torque_n_m, "a torque size in N·m (0: no torque authority)")?,
+        force_n,
+        torque_n_m,
     );
+    if let Some(size) = thrust_n {
+        weights.input_sizes = nalgebra::DVector::from_element(defaults.actuation.inputs(), size);
+    }
     let update_every = control.update_every.unwrap_or(1);
     if update_every == 0 {
         return Err(c.error(&k("update_every"), "got 0, expected a number of ticks ≥ 1"));
@@ -324,6 +330,48 @@ pub(super) fn deputy_control(
         allow_fast_loop: control.allow_fast_loop,
         fail_on_gain_failure: control.fail_on_gain_failure,
     })
+}
+
+/// The input sizes: `force_n` and `torque_n_m` for a wrench input (ideal
+/// or allocated actuators), `thrust_n` for thruster pairs (coupled);
+/// the other keys refused.
+fn input_sizes(
+    c: &Checker,
+    key: &str,
+    w: &WeightsSection,
+    coupled: bool,
+) -> Result<(f64, f64, Option<f64>), ScenarioError> {
+    let wk = |field: &str| format!("{key}.control.weights.{field}");
+    if coupled {
+        for (field, value) in [("force_n", w.force_n), ("torque_n_m", w.torque_n_m)] {
+            if value.is_some() {
+                return Err(c.error(
+                    &wk(field),
+                    "applies to a wrench input (ideal or allocated actuators); coupled thrusters take thrust_n",
+                ));
+            }
+        }
+        let size = w.thrust_n.ok_or_else(|| {
+            c.error(&wk("thrust_n"), "missing: coupled thrusters need the size of a thruster input, N")
+        })?;
+        Ok((0.0, 0.0, Some(c.positive(&wk("thrust_n"), size, "a thrust size in N")?)))
+    } else {
+        if w.thrust_n.is_some() {
+            return Err(c.error(
+                &wk("thrust_n"),
+                "applies to coupled thrusters ([deputy.actuators] kind = \"thrusters\", control = \"coupled\")",
+            ));
+        }
+        let size = |field: &str, value: Option<f64>, what: &str| -> Result<f64, ScenarioError> {
+            let v = value.ok_or_else(|| c.error(&wk(field), format!("missing: {what}")))?;
+            c.non_negative(&wk(field), v, what)
+        };
+        Ok((
+            size("force_n", w.force_n, "a force size in N (0: no force authority)")?,
+            size("torque_n_m", w.torque_n_m, "a torque size in N·m (0: no torque authority)")?,
+            None,
+        ))
+    }
 }
 
 /// An attitude error size, deg → rad, in (0°, 360°) (its MRP size is

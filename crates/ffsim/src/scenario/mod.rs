@@ -11,6 +11,7 @@
 //! control period, the keep-out of the target path — run just before a run
 //! starts (`crate::sim::preflight`).
 
+pub mod actuators;
 pub mod builder;
 mod checker;
 mod control;
@@ -19,6 +20,7 @@ pub mod presets;
 pub mod schema;
 mod validate;
 
+pub use actuators::DeputyActuators;
 pub use builder::ScenarioBuilder;
 pub use error::ScenarioError;
 pub use validate::{
@@ -155,8 +157,11 @@ pub struct Deputy {
     pub spacecraft: Spacecraft,
     /// Initial attitude.
     pub attitude: InitialAttitude,
-    /// The actuators on board (the truth): how their inputs act on the body.
-    /// The ideal wrench unless set in code (thrusters come with their issue).
+    /// The actuators on board.
+    pub actuators: DeputyActuators,
+    /// How the controller's inputs act on the true body (the ideal wrench,
+    /// or the thruster pairs' columns about the true centre of mass): the
+    /// plant of the checks before the run, and of ideal actuators.
     pub actuation: ActuationModel,
     /// Guidance and controller, if the deputy is controlled.
     pub control: Option<DeputyControl>,

@@ -18,16 +18,31 @@ pub enum Preset {
     Trailing,
     /// `leo-pair.toml`: an uncontrolled pair.
     Pair,
+    /// `leo-formation-keeping-feep.toml`: the sample mission, FEEP thrusters.
+    FormationKeepingFeep,
+    /// `leo-formation-keeping-hall.toml`: the sample mission, Hall thrusters.
+    FormationKeepingHall,
+    /// `leo-formation-keeping-cold-gas.toml`: the sample mission, pulsed cold gas.
+    FormationKeepingColdGas,
+    /// `leo-orbital-reconfiguration-hydrazine.toml`.
+    OrbitalReconfigurationHydrazine,
+    /// `leo-trailing-hall.toml`.
+    TrailingHall,
 }
 
 impl Preset {
     /// Every shipped scenario.
-    pub const ALL: [Preset; 5] = [
+    pub const ALL: [Preset; 10] = [
         Preset::FormationKeeping,
         Preset::OrbitalReconfiguration,
         Preset::AttitudeReconfiguration,
         Preset::Trailing,
         Preset::Pair,
+        Preset::FormationKeepingFeep,
+        Preset::FormationKeepingHall,
+        Preset::FormationKeepingColdGas,
+        Preset::OrbitalReconfigurationHydrazine,
+        Preset::TrailingHall,
     ];
 
     /// Its file name under `scenarios/`.
@@ -38,6 +53,11 @@ impl Preset {
             Self::AttitudeReconfiguration => "leo-attitude-reconfiguration.toml",
             Self::Trailing => "leo-trailing.toml",
             Self::Pair => "leo-pair.toml",
+            Self::FormationKeepingFeep => "leo-formation-keeping-feep.toml",
+            Self::FormationKeepingHall => "leo-formation-keeping-hall.toml",
+            Self::FormationKeepingColdGas => "leo-formation-keeping-cold-gas.toml",
+            Self::OrbitalReconfigurationHydrazine => "leo-orbital-reconfiguration-hydrazine.toml",
+            Self::TrailingHall => "leo-trailing-hall.toml",
         }
     }
 
@@ -49,6 +69,13 @@ impl Preset {
             Self::AttitudeReconfiguration => include_str!("../../../../scenarios/leo-attitude-reconfiguration.toml"),
             Self::Trailing => include_str!("../../../../scenarios/leo-trailing.toml"),
             Self::Pair => include_str!("../../../../scenarios/leo-pair.toml"),
+            Self::FormationKeepingFeep => include_str!("../../../../scenarios/leo-formation-keeping-feep.toml"),
+            Self::FormationKeepingHall => include_str!("../../../../scenarios/leo-formation-keeping-hall.toml"),
+            Self::FormationKeepingColdGas => include_str!("../../../../scenarios/leo-formation-keeping-cold-gas.toml"),
+            Self::OrbitalReconfigurationHydrazine => {
+                include_str!("../../../../scenarios/leo-orbital-reconfiguration-hydrazine.toml")
+            }
+            Self::TrailingHall => include_str!("../../../../scenarios/leo-trailing-hall.toml"),
         }
     }
 

@@ -231,6 +231,144 @@ pub struct DeputySection {
     pub guidance: Option<GuidanceSection>,
     /// `[deputy.control]`: the controller (none: the deputy flies free).
     pub control: Option<ControlSection>,
+    /// `[deputy.actuators]` (default: the ideal wrench).
+    pub actuators: Option<ActuatorsSection>,
+}
+
+/// `[deputy.actuators]`.
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ActuatorsSection {
+    /// `ideal` (default) or `thrusters`.
+    #[serde(default)]
+    pub kind: ActuatorKind,
+    /// `feep`, `hall`, `cold_gas`, `hydrazine` (thrusters: required unless
+    /// every thruster's values are given).
+    pub preset: Option<String>,
+    /// `pairs12` (default), `corners8` or `custom`.
+    #[serde(default)]
+    pub layout: LayoutName,
+    /// `coupled` (default) or `allocated`.
+    #[serde(default)]
+    pub control: ControlModeName,
+    /// Fraction of each control period in which thrust is allowed (default 1).
+    pub duty_cycle: Option<f64>,
+    /// Hysteresis on the minimum on-time (default false).
+    #[serde(default)]
+    pub schmitt_trigger: bool,
+    /// Seed of the noise and dispersions (default 1).
+    pub seed: Option<u64>,
+    /// Centre of mass from the layout origin, body axes, m (default 0).
+    pub centre_of_mass_body_m: Option<Vec<f64>>,
+    // Overrides of the preset for every thruster (the keys of [`ThrusterValues`]).
+    /// `true`: on/off at the maximum thrust (chemical); `false`: throttled.
+    pub pulsed: Option<bool>,
+    pub max_thrust_n: Option<f64>,
+    pub min_thrust_n: Option<f64>,
+    pub isp_s: Option<f64>,
+    pub time_constant_s: Option<f64>,
+    pub noise_n: Option<f64>,
+    pub resolution_n: Option<f64>,
+    pub min_on_time_s: Option<f64>,
+    pub misalignment_deg: Option<f64>,
+    pub scale_error: Option<f64>,
+    /// `[[deputy.actuators.thruster]]`: the thrusters of `layout = "custom"`.
+    #[serde(default, rename = "thruster")]
+    pub thrusters: Vec<ThrusterSection>,
+}
+
+/// A thruster's values (each optional: the preset's, or the set's), as
+/// written in `[deputy.actuators]` and in each `[[deputy.actuators.thruster]]`
+/// (the keys are repeated there: serde's `flatten` cannot reject unknown
+/// keys).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ThrusterValues {
+    /// `true`: on/off at the maximum thrust (chemical); `false`: throttled.
+    pub pulsed: Option<bool>,
+    pub max_thrust_n: Option<f64>,
+    pub min_thrust_n: Option<f64>,
+    pub isp_s: Option<f64>,
+    pub time_constant_s: Option<f64>,
+    pub noise_n: Option<f64>,
+    pub resolution_n: Option<f64>,
+    pub min_on_time_s: Option<f64>,
+    pub misalignment_deg: Option<f64>,
+    pub scale_error: Option<f64>,
+}
+
+/// `[[deputy.actuators.thruster]]`.
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ThrusterSection {
+    /// Nozzle position from the layout origin, body axes, m.
+    pub position_body_m: Vec<f64>,
+    /// Direction of the force on the spacecraft, body axes (normalised).
+    pub direction_body: Vec<f64>,
+    // Overrides for this thruster (the keys of [`ThrusterValues`]).
+    /// `true`: on/off at the maximum thrust (chemical); `false`: throttled.
+    pub pulsed: Option<bool>,
+    pub max_thrust_n: Option<f64>,
+    pub min_thrust_n: Option<f64>,
+    pub isp_s: Option<f64>,
+    pub time_constant_s: Option<f64>,
+    pub noise_n: Option<f64>,
+    pub resolution_n: Option<f64>,
+    pub min_on_time_s: Option<f64>,
+    pub misalignment_deg: Option<f64>,
+    pub scale_error: Option<f64>,
+}
+
+macro_rules! thruster_values {
+    ($t:ty) => {
+        impl $t {
+            /// Its thruster values.
+            pub fn values(&self) -> ThrusterValues {
+                ThrusterValues {
+                    pulsed: self.pulsed,
+                    max_thrust_n: self.max_thrust_n,
+                    min_thrust_n: self.min_thrust_n,
+                    isp_s: self.isp_s,
+                    time_constant_s: self.time_constant_s,
+                    noise_n: self.noise_n,
+                    resolution_n: self.resolution_n,
+                    min_on_time_s: self.min_on_time_s,
+                    misalignment_deg: self.misalignment_deg,
+                    scale_error: self.scale_error,
+                }
+            }
+        }
+    };
+}
+thruster_values!(ActuatorsSection);
+thruster_values!(ThrusterSection);
+
+/// `actuators.kind`.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ActuatorKind {
+    /// The commanded body force and torque, exactly.
+    #[default]
+    Ideal,
+    Thrusters,
+}
+
+/// `actuators.layout`.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LayoutName {
+    #[default]
+    Pairs12,
+    Corners8,
+    Custom,
+}
+
+/// `actuators.control`.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ControlModeName {
+    #[default]
+    Coupled,
+    Allocated,
 }
 
 /// `[deputy.guidance]`.
@@ -384,6 +522,9 @@ pub struct ModelSection {
     pub mass_kg: Option<f64>,
     /// The deputy's inertia, body axes, kg·m², rows.
     pub inertia_kg_m2: Option<Vec<Vec<f64>>>,
+    /// The centre of mass its thruster model assumes, body axes from the
+    /// layout origin, m (default: the actuators' `centre_of_mass_body_m`).
+    pub centre_of_mass_body_m: Option<Vec<f64>>,
 }
 
 /// `control.design`.
@@ -430,8 +571,10 @@ pub struct WeightsSection {
     pub rate_deg_s: f64,
     /// Size of ∫x = size(x) × this, s (default 600).
     pub integral_time_s: Option<f64>,
-    /// Force per axis, N (0: no force authority).
-    pub force_n: f64,
-    /// Torque per axis, N·m (0: no torque authority).
-    pub torque_n_m: f64,
+    /// Ideal and allocated actuation: force per axis, N (0: no force authority).
+    pub force_n: Option<f64>,
+    /// Ideal and allocated actuation: torque per axis, N·m (0: no torque authority).
+    pub torque_n_m: Option<f64>,
+    /// Coupled thrusters: the size of every thruster input, N.
+    pub thrust_n: Option<f64>,
 }

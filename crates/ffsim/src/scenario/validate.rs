@@ -18,7 +18,6 @@ use crate::astro::rotation::Mrp;
 use crate::astro::time::parse_utc;
 use crate::dynamics::integrator::{Method, Tolerances};
 use crate::env::gravity::MAX_ZONAL_DEGREE;
-use crate::gnc::model::ActuationModel;
 use nalgebra::Vector3;
 
 /// Default relative tolerance of the adaptive integrators.
@@ -123,7 +122,13 @@ pub fn validate(file: ScenarioFile, source: &str) -> Result<Scenario, ScenarioEr
         };
         let attitude = attitude(&c, &key("attitude"), &raw.attitude)?;
         rate_within(&c, &key("attitude.angular_velocity_deg_s"), &attitude, &safety)?;
-        let actuation = ActuationModel::ideal_wrench();
+        let setup = super::actuators::actuators(
+            &c,
+            &format!("deputy[{index}]"),
+            raw.actuators.as_ref(),
+            raw.control.as_ref().and_then(|control| control.model.centre_of_mass_body_m.as_ref()),
+            control_period_s,
+        )?;
         let control = match &raw.control {
             Some(control) => Some(super::control::deputy_control(
                 &c,
@@ -134,7 +139,8 @@ pub fn validate(file: ScenarioFile, source: &str) -> Result<Scenario, ScenarioEr
                     epoch_tt_s: crate::astro::time::tt_seconds_past_j2000(&epoch),
                     mu_m3_s2: GM_EARTH,
                     spacecraft: &spacecraft,
-                    actuation: &actuation,
+                    actuation: &setup.model_actuation,
+                    coupled: setup.actuators.coupled(),
                     period_s: control_period_s,
                 },
             )?),
@@ -149,7 +155,8 @@ pub fn validate(file: ScenarioFile, source: &str) -> Result<Scenario, ScenarioEr
             velocity_hill_m_s: c.vector(&key("velocity_hill_m_s"), &raw.velocity_hill_m_s)?,
             spacecraft,
             attitude,
-            actuation,
+            actuators: setup.actuators,
+            actuation: setup.truth_actuation,
             control,
         });
     }

@@ -65,6 +65,14 @@ pub enum SimError {
     /// its actuators take (a scenario edited in code after validation).
     #[error("{deputy}: the flight software's actuation model has {flight_software} inputs, the actuators {hardware}")]
     InputWidth { deputy: String, flight_software: usize, hardware: usize },
+    /// A deputy's thrusters cannot be flown (a scenario edited in code
+    /// after validation).
+    #[error("{deputy}: actuators: {source}")]
+    Actuators {
+        deputy: String,
+        #[source]
+        source: crate::actuators::thrusters::ThrusterSetupError,
+    },
     /// The integrator cannot be built.
     #[error("integrator: {source}")]
     Integrator {

@@ -5,13 +5,14 @@
 
 use super::runner::{Controlled, Outcome, RunEvent, Simulation};
 use super::summary::{
-    Assumptions, ControlSummary, DeputySummary, EventSummary, LoopSummary, RunStatus, RunSummary, StopSummary, WallTime,
+    Assumptions, ControlSummary, DeputySummary, EventSummary, LoopSummary, RunStatus, RunSummary, StopSummary,
+    ThrustersSummary, WallTime,
 };
 use super::StopReason;
 use crate::astro::time::format_utc;
 use crate::dynamics::integrator::{Method, Tolerances};
 use crate::event_log::Event;
-use crate::scenario::Scenario;
+use crate::scenario::{DeputyActuators, Scenario};
 
 /// The summary of a run that ended with `stop` (none: completed).
 pub(super) fn summarise(scenario: &Scenario, sim: &Simulation, outcome: &Outcome, wall_s: f64) -> RunSummary {
@@ -41,7 +42,7 @@ pub(super) fn summarise(scenario: &Scenario, sim: &Simulation, outcome: &Outcome
                     d.fsw.controller().update_times().count()
                 ));
             }
-            control_summary(d)
+            control_summary(d, &deputy.actuators)
         });
         let mut summary = tracker.deputy(i, deputy.name.clone(), control);
         summary.min_range_m = summary.min_range_m.min(sim.safety.min_range(0, i + 1));
@@ -85,7 +86,7 @@ pub(super) fn summarise(scenario: &Scenario, sim: &Simulation, outcome: &Outcome
     }
 }
 
-fn control_summary(d: &Controlled) -> ControlSummary {
+fn control_summary(d: &Controlled, actuators: &DeputyActuators) -> ControlSummary {
     let c = d.fsw.controller();
     let times = c.update_times();
     let log = d.fsw.events();
@@ -112,6 +113,15 @@ fn control_summary(d: &Controlled) -> ControlSummary {
                 sampled_radius: r.sampled_radius,
                 model_fastest_rad_s: check.model_rates.map(|m| m.fastest),
             })
+        }),
+        thrusters: actuators.thrusters().zip(d.actuators.usage()).map(|(set, usage)| ThrustersSummary {
+            preset: set.preset,
+            layout: set.layout.name(),
+            control: set.control.name(),
+            duty_cycle: set.duty_cycle,
+            seed: set.seed,
+            count: set.thrusters.len(),
+            usage: usage.clone(),
         }),
         wall_time_s: WallTime {
             flight_software: d.fsw.wall_time_s(),

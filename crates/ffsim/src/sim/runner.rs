@@ -29,13 +29,14 @@ use super::snapshot::Snapshot;
 use super::summary::{EventSummary, IntegratorSummary};
 use super::timeline::Timeline;
 use super::{SimError, StopReason};
+use crate::actuators::thrusters::Thrusters;
 use crate::actuators::{Actuators, IdealActuators, Schedule};
 use crate::dynamics::formation::{FormationDynamics, SpacecraftTruth};
 use crate::dynamics::integrator::{IntegrationError, Integrator, Limits, OdeSystem};
 use crate::event_log::{Event, EventLog};
 use crate::gnc::guidance::GuidanceEventKind;
 use crate::gnc::{FlightSoftware, Measurement};
-use crate::scenario::Scenario;
+use crate::scenario::{DeputyActuators, Scenario};
 use crate::sensors::{IdealSensors, Sensors};
 use nalgebra::Vector3;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -177,7 +178,13 @@ impl Simulation {
                 index: k + 1,
                 name: deputy.name.clone(),
                 sensors: Box::new(IdealSensors),
-                actuators: Box::new(IdealActuators::new(deputy.actuation.clone())),
+                actuators: match &deputy.actuators {
+                    DeputyActuators::Ideal => Box::new(IdealActuators::new(deputy.actuation.clone())),
+                    DeputyActuators::Thrusters(set) => Box::new(
+                        Thrusters::new(set.clone())
+                            .map_err(|source| SimError::Actuators { deputy: deputy.name.clone(), source })?,
+                    ),
+                },
                 metrics: ControlMetrics::new(control.metrics, &config.guidance, &config.constants),
                 fail_on_gain_failure: control.fail_on_gain_failure,
                 measurements: Vec::with_capacity(8),
@@ -265,6 +272,7 @@ impl Simulation {
         self.truth_s += started.elapsed().as_secs_f64();
         for d in &mut self.deputies {
             d.metrics.record_interval(t0, self.t, &d.force, &d.torque, d.mass_at_start);
+            d.actuators.record(&d.schedule, d.segment, self.t - t0, d.mass_at_start);
         }
         result
     }
@@ -296,16 +304,24 @@ impl Simulation {
         d.force = s.force_body;
         d.torque = s.torque_body;
         self.dynamics.set_wrench(d.index, s.force_body, s.torque_body);
+        self.dynamics.set_mass_rate(d.index, s.mass_rate_kg_s);
     }
 
-    /// Switch every deputy whose next segment starts now.
+    /// Switch every deputy whose next segment starts now (to the last of
+    /// those starting by now).
     fn apply_edges(&mut self) {
         for k in 0..self.deputies.len() {
-            let next = self.deputies[k].segment + 1;
-            if let Some(s) = self.deputies[k].schedule.segments.get(next) {
-                if super::timeline::same(s.start_s, self.t) {
-                    self.apply_segment(k, next);
+            let mut next = self.deputies[k].segment + 1;
+            let mut reached = None;
+            while let Some(s) = self.deputies[k].schedule.segments.get(next) {
+                if !(s.start_s <= self.t || super::timeline::same(s.start_s, self.t)) {
+                    break;
                 }
+                reached = Some(next);
+                next += 1;
+            }
+            if let Some(segment) = reached {
+                self.apply_segment(k, segment);
             }
         }
     }
@@ -326,6 +342,7 @@ impl Simulation {
                 .tick(t, &d.measurements)
                 .map_err(|source| StopReason::FlightSoftware { deputy: d.name.clone(), source })?;
             d.actuators.schedule(command, period, &mut d.schedule);
+            d.fsw.spend_propellant(d.schedule.commanded_propellant_kg);
             d.metrics
                 .record_tick(t, &chief, &own)
                 .map_err(|source| StopReason::Metrics { deputy: d.name.clone(), source })?;

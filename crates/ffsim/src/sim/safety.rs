@@ -255,6 +255,7 @@ mod tests {
             attitude: Quaternion::identity(),
             angular_velocity_body: Vector3::new(0.0, 0.0, rate),
             mass_kg: 1.0,
+            propellant_kg: 0.0,
         }
     }
 

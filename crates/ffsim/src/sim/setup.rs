@@ -81,5 +81,6 @@ fn truth(
         attitude: Quaternion::from_dcm(&body_from_eci).canonical(),
         angular_velocity_body: attitude.angular_velocity_body + body_from_eci.apply(&reference_rate_eci),
         mass_kg: spacecraft.mass_kg,
+        propellant_kg: 0.0,
     }
 }

@@ -16,6 +16,8 @@ pub struct BodyState {
     pub angular_velocity_body: Vector3<f64>,
     /// kg.
     pub mass_kg: f64,
+    /// Propellant spent since the epoch, kg.
+    pub propellant_kg: f64,
 }
 
 /// One deputy relative to the chief, Hill frame.
@@ -49,6 +51,7 @@ fn body_state(truth: &SpacecraftTruth) -> BodyState {
         mrp: *Mrp::from_quaternion(&truth.attitude).vector(),
         angular_velocity_body: truth.angular_velocity_body,
         mass_kg: truth.mass_kg,
+        propellant_kg: truth.propellant_kg,
     }
 }
 

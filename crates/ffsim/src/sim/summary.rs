@@ -3,6 +3,7 @@
 //! it fails, times out or is interrupted: `super::output`).
 
 use super::metrics::MetricsSummary;
+use crate::actuators::usage::ThrusterUsage;
 use serde::Serialize;
 use std::collections::BTreeMap;
 
@@ -128,12 +129,29 @@ pub struct ControlSummary {
     pub gain_update_failures: u64,
     /// The initial loop's speed (the bandwidth check), if a gain was designed.
     pub loop_rates: Option<LoopSummary>,
+    /// The thrusters and their use, with thruster actuators.
+    pub thrusters: Option<ThrustersSummary>,
     /// Where this deputy's flight software spent its wall time.
     pub wall_time_s: WallTime,
     /// The flight software's first events, the counts per kind, the total.
     pub events: Vec<EventSummary>,
     pub event_counts: BTreeMap<&'static str, u64>,
     pub events_total: u64,
+}
+
+/// A deputy's thrusters: what they were, and what they did over the time
+/// flown (`actuators::usage`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ThrustersSummary {
+    pub preset: &'static str,
+    pub layout: &'static str,
+    /// `coupled` or `allocated`.
+    pub control: &'static str,
+    pub duty_cycle: f64,
+    pub seed: u64,
+    pub count: usize,
+    #[serde(flatten)]
+    pub usage: ThrusterUsage,
 }
 
 /// Wall time of one deputy's flight software, s: all of it, the SDC model
@@ -306,6 +324,22 @@ fn control_table(rows: &[(&String, &ControlSummary)]) -> String {
                     "    (on the truth's plant; {m:.3} rad/s on the flight software's own model of it)\n"
                 ));
             }
+        }
+        if let Some(t) = &c.thrusters {
+            let u = &t.usage;
+            text.push_str(&format!(
+                "    thrusters: {} × {} ({}, {}, duty cycle {}): propellant {:.4e} kg, Δv {:.4e} m/s (every firing), on-time {:.1} s, {} pulses, {:.1} % of the ticks saturated\n",
+                t.count,
+                t.preset,
+                t.layout,
+                t.control,
+                t.duty_cycle,
+                u.propellant_kg,
+                u.delta_v_m_s,
+                u.thrusters.iter().map(|x| x.on_time_s).sum::<f64>(),
+                u.thrusters.iter().map(|x| x.pulses).sum::<u64>(),
+                100.0 * u.thrust_saturation_fraction,
+            ));
         }
         let w = &c.wall_time_s;
         text.push_str(&format!(

@@ -95,6 +95,7 @@ mod tests {
             mrp: Vector3::new(0.1, -0.2, 0.3),
             angular_velocity_body: Vector3::new(1e-20, 0.0, 2.5),
             mass_kg: 100.0,
+            propellant_kg: 0.0,
         };
         let snapshot = Snapshot {
             time_s: 60.0,

@@ -3,12 +3,15 @@
 #![allow(dead_code)]
 
 use ffsim::astro::constants::GM_EARTH;
+use ffsim::astro::rotation::{Dcm, Mrp};
 use ffsim::gnc::control::{Design, SdreSettings, SdreWeights};
+use ffsim::gnc::guidance::Guidance;
 use ffsim::gnc::model::sdc::BodyModel;
+use ffsim::gnc::model::ChiefState;
 use ffsim::gnc::model::{ActuationModel, ChiefMotion, TargetRates, TargetState};
 use ffsim::scenario::presets::Preset;
 use ffsim::scenario::schema::{
-    ControlSection, GravityKind, GravitySection, ModelGravityKind, ScenarioFile, TranslationKind,
+    AttitudeReferenceKind, ControlSection, GravityKind, GravitySection, ModelGravityKind, ScenarioFile, TranslationKind,
 };
 use ffsim::scenario::{validate, Scenario};
 use ffsim::sim::summary::ControlSummary;
@@ -119,4 +122,46 @@ pub fn hold_point_case() -> HoldPointCase {
             controllability_tolerance: 1e-9,
         },
     }
+}
+
+/// A deputy's initial errors about its target at the epoch.
+#[derive(Debug, Clone, Copy)]
+pub struct InitialErrors {
+    /// Hill frame, m and m/s.
+    pub position: Vector3<f64>,
+    pub velocity: Vector3<f64>,
+    /// The attitude error: a rotation by `angle` (rad) about `axis` (target axes).
+    pub axis: Vector3<f64>,
+    pub angle: f64,
+    /// The rate error, body axes, rad/s.
+    pub rate: Vector3<f64>,
+}
+
+/// Deputy 0's target at the epoch in `base` and the chief's Hill frame
+/// rate there (the same for every case of a campaign).
+pub fn target_at_epoch(base: &ScenarioFile) -> (TargetState, Vector3<f64>) {
+    let plain = validate(base.clone(), "<dispersion base>").unwrap_or_else(|e| panic!("{e}"));
+    let (position, velocity) = plain.chief.elements.to_cartesian(GM_EARTH).unwrap();
+    let chief = ChiefState::keplerian(GM_EARTH, position, velocity).view().unwrap();
+    let config = &plain.deputies[0].control.as_ref().unwrap().flight_software.guidance;
+    (Guidance::new(config).evaluate(0.0, &chief).unwrap(), chief.hill.angular_velocity_hill)
+}
+
+/// `base` with deputy 0 started at its target plus `errors`.
+pub fn dispersed(base: &ScenarioFile, at_epoch: &(TargetState, Vector3<f64>), errors: &InitialErrors) -> Scenario {
+    let (target, hill_rate) = at_epoch;
+    // [BT] for the error rotation, [BH] = [BT][TH]; rates relative to H.
+    let bt = *Mrp::from_vector(errors.axis.normalize() * (errors.angle / 4.0).tan()).to_dcm().matrix();
+    let th: Matrix3<f64> = target.hill_from_target.transpose();
+    let bh = bt * th;
+    let omega_th = target.rates.omega - th * hill_rate;
+    let mut file = base.clone();
+    let deputy = &mut file.deputies[0];
+    deputy.position_hill_m = (target.position + errors.position).as_slice().to_vec();
+    deputy.velocity_hill_m_s = (target.velocity + errors.velocity).as_slice().to_vec();
+    deputy.attitude.reference = AttitudeReferenceKind::Hill;
+    deputy.attitude.mrp = Some(Mrp::from_dcm(&Dcm::from_matrix_unchecked(bh)).vector().as_slice().to_vec());
+    deputy.attitude.angular_velocity_deg_s =
+        Some((bt * omega_th + errors.rate).map(f64::to_degrees).as_slice().to_vec());
+    validate(file, "<dispersed case>").unwrap_or_else(|e| panic!("{e}"))
 }

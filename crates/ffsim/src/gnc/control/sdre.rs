@@ -566,6 +566,12 @@ impl SdreController {
         self.failures
     }
 
+    /// Its model's mass from now on, kg (the flight software's estimate as
+    /// propellant is spent).
+    pub fn set_mass(&mut self, mass_kg: f64) {
+        self.model.mass = mass_kg;
+    }
+
     pub fn model(&self) -> &SdcModel {
         &self.model
     }

@@ -1,0 +1,456 @@
+//! The thruster OACS in the loop (issue #11): a pulse's impulse in the
+//! truth, the propellant bookkeeping of a run, the seeds, the
+//! centre-of-mass offset, and the shipped thruster scenarios (the three
+//! sample OACS, the Hall trailing formation, the hydrazine reconfiguration)
+//! with the numbers `docs/validation.md` quotes.
+
+mod common;
+
+use common::{completed, control_of, InitialErrors, ARCSEC};
+use ffsim::actuators::layout::LayoutKind;
+use ffsim::actuators::thruster::{Preset as ThrusterPreset, Thruster};
+use ffsim::actuators::thrusters::{ControlMode, ThrusterSet, Thrusters};
+use ffsim::actuators::{Actuators, Schedule};
+use ffsim::astro::constants::G0;
+use ffsim::astro::rotation::Quaternion;
+use ffsim::dynamics::formation::{FormationDynamics, SpacecraftBody, SpacecraftTruth};
+use ffsim::dynamics::integrator::{Integrator, Method, OdeSystem, Tolerances};
+use ffsim::gnc::command::Command;
+use ffsim::random::SeededRng;
+use ffsim::scenario::presets::Preset;
+use ffsim::scenario::schema::ScenarioFile;
+use ffsim::sim::summary::ControlSummary;
+use ffsim::sim::{run, RunStatus};
+use nalgebra::{DVector, Matrix3, Vector3};
+
+/// Three opposed pairs through the centre of mass (no torque), pulsed 1 N.
+fn force_only_pairs() -> ThrusterSet {
+    let mut model = ThrusterPreset::Hydrazine.model();
+    model.noise_n = 0.0;
+    let thrusters = [Vector3::x(), Vector3::y(), Vector3::z()]
+        .iter()
+        .flat_map(|d| {
+            [
+                Thruster { position_body_m: Vector3::zeros(), direction_body: *d, model },
+                Thruster { position_body_m: Vector3::zeros(), direction_body: -d, model },
+            ]
+        })
+        .collect();
+    ThrusterSet {
+        thrusters,
+        centre_of_mass_body_m: Vector3::zeros(),
+        model_centre_of_mass_body_m: Vector3::zeros(),
+        control: ControlMode::Coupled,
+        duty_cycle: 1.0,
+        schmitt_trigger: false,
+        seed: 1,
+        preset: "hydrazine",
+        layout: LayoutKind::Custom,
+    }
+}
+
+/// A single 20 ms pulse of 1 N (Isp 220 s) from a 100 kg deputy, flown by
+/// the truth's dynamics and integrator across the pulse's closing edge:
+/// the velocity changes by the rocket equation's g₀Isp ln(m₀/m₁) to
+/// round-off (F·t/m₀ to its first-order mass term), the mass by F·t/(Isp g₀),
+/// whatever the integrator and the control period.
+#[test]
+fn a_single_pulse_changes_velocity_and_mass_by_its_impulse() {
+    let (thrust, on_s, isp, m0) = (1.0, 0.02, 220.0, 100.0);
+    let tolerances = |h: Option<f64>| Tolerances { relative: 1e-12, absolute: 1e-12, initial_step: None, max_step: h };
+    let cases = [
+        (Method::Rk4 { step: 0.1 }, 1.0),
+        (Method::Rk4 { step: 0.007 }, 0.5),
+        (Method::DormandPrince54(tolerances(None)), 10.0),
+        (Method::PrinceDormand87(tolerances(Some(0.3))), 2.0),
+    ];
+    for (method, period) in cases {
+        let inertia = Matrix3::from_diagonal(&Vector3::new(10.0, 12.0, 8.0));
+        let body = |name: &str| SpacecraftBody {
+            name: name.into(),
+            inertia_body: inertia,
+            inertia_inverse: inertia.try_inverse().unwrap(),
+        };
+        let mut dynamics = FormationDynamics::new(vec![body("chief"), body("deputy")], vec![], vec![], 0.0);
+        let mut y = vec![0.0; dynamics.dimension()];
+        let still = |position: Vector3<f64>, mass_kg: f64| SpacecraftTruth {
+            position,
+            velocity: Vector3::zeros(),
+            attitude: Quaternion::identity(),
+            angular_velocity_body: Vector3::zeros(),
+            mass_kg,
+            propellant_kg: 0.0,
+        };
+        still(Vector3::new(7e6, 0.0, 0.0), 150.0).write(&mut y, 0);
+        still(Vector3::new(0.0, -100.0, 0.0), m0).write(&mut y, 1);
+        let mut thrusters = Thrusters::new(force_only_pairs()).unwrap();
+        let mut schedule = Schedule::default();
+        // Pair 0 (±x): the mean thrust of a 20 ms pulse over the period.
+        let command = Command { time_s: 0.0, inputs: DVector::from_row_slice(&[on_s * thrust / period, 0.0, 0.0]) };
+        thrusters.schedule(&command, period, &mut schedule);
+        assert_eq!(schedule.segments.len(), 2, "{method:?}");
+        let mut integrator = Integrator::new(method, y.len()).unwrap();
+        let mut t = 0.0;
+        for (k, segment) in schedule.segments.iter().enumerate() {
+            dynamics.set_wrench(1, segment.force_body, segment.torque_body);
+            dynamics.set_mass_rate(1, segment.mass_rate_kg_s);
+            let end = schedule.segments.get(k + 1).map_or(period, |s| s.start_s);
+            integrator.advance(&mut dynamics, &mut t, &mut y, end).unwrap();
+        }
+        let deputy = SpacecraftTruth::read(&y, 1);
+        let spent = thrust * on_s / (isp * G0);
+        assert!((deputy.propellant_kg - spent).abs() <= 1e-12 * spent, "{method:?}: propellant");
+        assert!((m0 - deputy.mass_kg - spent).abs() <= 4.0 * f64::EPSILON * m0, "{method:?}: mass");
+        // g₀Isp ln(m₀/m₁), m₁ = m₀ − spent, without cancellation.
+        let rocket = -isp * G0 * (-spent / m0).ln_1p();
+        let dv = deputy.velocity;
+        assert!((dv.x - rocket).abs() <= 1e-12 * rocket, "{method:?}: {} vs {rocket}", dv.x);
+        assert!(dv.y.abs() < 1e-18 && dv.z.abs() < 1e-18);
+        let simple = thrust * on_s / m0;
+        assert!((dv.x / simple - 1.0).abs() <= spent / m0, "{method:?}: F t / m to its mass term");
+    }
+}
+
+/// The run's mass bookkeeping: the truth's initial minus final mass (its
+/// propellant state, integrated from zero) is the summary's propellant and
+/// Σ impulseᵢ/(Ispᵢ g₀), to 1e-9 relative; the final mass itself is the
+/// initial one minus that, to the rounding of the mass (FEEP and Hall:
+/// throttled, with PWM at the minimum; cold gas: pulsed).
+#[test]
+fn the_propellant_is_the_mass_spent() {
+    for (preset, isp) in [
+        (Preset::FormationKeepingFeep, 6000.0),
+        (Preset::FormationKeepingHall, 1500.0),
+        (Preset::FormationKeepingColdGas, 65.0),
+    ] {
+        let scenario = common::preset(preset, |f| f.duration_s = 3600.0);
+        let m0 = scenario.deputies[0].spacecraft.mass_kg;
+        let (mut final_mass, mut spent) = (f64::NAN, f64::NAN);
+        let summary = run(&scenario, |s| {
+            (final_mass, spent) = (s.deputies[0].body.mass_kg, s.deputies[0].body.propellant_kg);
+            Ok(())
+        })
+        .unwrap();
+        assert_eq!(summary.status, RunStatus::Completed);
+        let t = control_of(&summary, 0).thrusters.expect("thrusters");
+        assert!((m0 - final_mass - spent).abs() <= 4.0 * f64::EPSILON * m0);
+        let by_impulse: f64 = t.usage.thrusters.iter().map(|u| u.impulse_n_s).sum::<f64>() / (isp * G0);
+        assert!(spent > 0.0);
+        assert!(
+            (t.usage.propellant_kg - spent).abs() <= 1e-9 * spent,
+            "{preset:?}: {} vs {spent}",
+            t.usage.propellant_kg
+        );
+        assert!((by_impulse - spent).abs() <= 1e-9 * spent, "{preset:?}: {by_impulse} vs {spent}");
+    }
+}
+
+/// The same scenario and seed give the same outputs, byte for byte; another
+/// seed gives other noise and dispersions, hence other outputs.
+#[test]
+fn the_seed_fixes_the_run() {
+    let with_seed = |seed: u64| {
+        let scenario = common::preset(Preset::FormationKeepingFeep, |f| {
+            f.duration_s = 600.0;
+            let a = f.deputies[0].actuators.as_mut().unwrap();
+            a.seed = Some(seed);
+            a.misalignment_deg = Some(0.1);
+            a.scale_error = Some(0.01);
+        });
+        let mut rows = Vec::new();
+        let summary = run(&scenario, |s| {
+            rows.push(s.clone());
+            Ok(())
+        })
+        .unwrap();
+        (rows, control_of(&summary, 0).thrusters.unwrap().usage)
+    };
+    let (a, b, c) = (with_seed(1), with_seed(1), with_seed(2));
+    assert_eq!(a, b);
+    assert_ne!(a.0, c.0);
+    assert_ne!(a.1, c.1);
+}
+
+/// The metrics of a run of `preset` edited by `edit`.
+fn metrics_of(preset: Preset, edit: impl FnOnce(&mut ScenarioFile)) -> ControlSummary {
+    control_of(&completed(&common::preset(preset, edit)), 0)
+}
+
+/// A centre of mass a few centimetres off the layout origin: the coupled B
+/// built about it holds the same accuracy; a controller that assumes it at
+/// the origin pays for it in pointing (the force commands make torques it
+/// does not know of).
+#[test]
+fn a_centre_of_mass_offset_is_handled_by_the_coupled_b() {
+    let offset = vec![0.03, -0.02, 0.04];
+    let base = metrics_of(Preset::FormationKeepingFeep, |_| {});
+    let known = metrics_of(Preset::FormationKeepingFeep, |f| {
+        f.deputies[0].actuators.as_mut().unwrap().centre_of_mass_body_m = Some(offset.clone());
+    });
+    let ignored = metrics_of(Preset::FormationKeepingFeep, |f| {
+        f.deputies[0].actuators.as_mut().unwrap().centre_of_mass_body_m = Some(offset.clone());
+        common::control(f, 0).model.centre_of_mass_body_m = Some(vec![0.0; 3]);
+    });
+    let (b, k, i) = (&base.metrics, &known.metrics, &ignored.metrics);
+    println!(
+        "position RMS {:.3e} / {:.3e} / {:.3e} m, attitude RMS {:.3} / {:.3} / {:.3} arcsec",
+        b.position_error_rms_m,
+        k.position_error_rms_m,
+        i.position_error_rms_m,
+        b.attitude_error_rms_rad / ARCSEC,
+        k.attitude_error_rms_rad / ARCSEC,
+        i.attitude_error_rms_rad / ARCSEC
+    );
+    // Measured: position RMS 0.68 / 0.77 / 0.78 mm, attitude RMS 1.47 /
+    // 1.50 / 4.26 arcsec (no offset / offset known / offset ignored).
+    assert!((k.position_error_rms_m / b.position_error_rms_m - 1.0).abs() < 0.2);
+    assert!((k.attitude_error_rms_rad / b.attitude_error_rms_rad - 1.0).abs() < 0.05);
+    assert!(i.attitude_error_rms_rad > 2.5 * k.attitude_error_rms_rad);
+}
+
+/// FEEP-sized initial errors per axis: 0.5 m, 1 mm/s, 2°, 0.02 deg/s.
+fn feep_errors(rng: &mut SeededRng) -> InitialErrors {
+    InitialErrors {
+        position: rng.vector(0.5),
+        velocity: rng.vector(1e-3),
+        axis: rng.unit_vector(),
+        angle: rng.vector(2f64.to_radians()).norm(),
+        rate: rng.vector(0.02f64.to_radians()),
+    }
+}
+
+/// The FEEP sample mission from `cases` dispersed initial errors (seeded):
+/// every case converges and holds position RMS ≤ 5 mm and attitude RMS
+/// ≤ 5 arcsec over the day after its 4 h settling window; the worst case.
+fn feep_campaign(cases: usize) -> (f64, f64) {
+    let base = common::preset_file(Preset::FormationKeepingFeep, |_| {});
+    let at_epoch = common::target_at_epoch(&base);
+    let mut rng = SeededRng::new(0xfee9_0011);
+    let scenarios: Vec<_> = (0..cases).map(|_| common::dispersed(&base, &at_epoch, &feep_errors(&mut rng))).collect();
+    let results: Vec<(usize, f64, f64)> = std::thread::scope(|scope| {
+        let handles: Vec<_> = scenarios
+            .chunks(cases.div_ceil(2))
+            .enumerate()
+            .map(|(half, chunk)| {
+                scope.spawn(move || {
+                    chunk
+                        .iter()
+                        .enumerate()
+                        .map(|(i, s)| {
+                            let case = half * cases.div_ceil(2) + i;
+                            let m = control_of(&completed(s), 0).metrics;
+                            (case, m.position_error_rms_m, m.attitude_error_rms_rad)
+                        })
+                        .collect::<Vec<_>>()
+                })
+            })
+            .collect();
+        handles.into_iter().flat_map(|h| h.join().unwrap()).collect()
+    });
+    let within = results.iter().filter(|(_, p, a)| *p <= 5e-3 && *a <= 5.0 * ARCSEC).count();
+    let worst_p = results.iter().map(|r| r.1).fold(0.0, f64::max);
+    let worst_a = results.iter().map(|r| r.2).fold(0.0, f64::max);
+    println!(
+        "FEEP campaign: {within} of {cases} within 5 mm and 5 arcsec RMS; worst position RMS {worst_p:.3e} m, worst attitude RMS {:.3} arcsec",
+        worst_a / ARCSEC
+    );
+    for (case, p, a) in &results {
+        assert!(
+            *p <= 5e-3 && *a <= 5.0 * ARCSEC,
+            "case {case}: position RMS {p:e} m, attitude RMS {} arcsec",
+            a / ARCSEC
+        );
+    }
+    (worst_p, worst_a)
+}
+
+/// CI: a few dispersed cases of the FEEP campaign.
+#[test]
+fn feep_dispersed_cases_converge() {
+    feep_campaign(4);
+}
+
+/// The whole campaign of the issue (200 cases, about 3 min on 2 cores in
+/// release): `cargo test --release -p ffsim --test thrusters -- --ignored
+/// --nocapture feep_campaign_of_200`.
+#[test]
+#[ignore]
+fn feep_campaign_of_200() {
+    feep_campaign(200);
+}
+
+/// An edit of a scenario file.
+type Edit = Box<dyn FnOnce(&mut ScenarioFile)>;
+
+/// The error of validating `preset` edited by `edit`: its key and detail.
+fn refused(preset: Preset, edit: impl FnOnce(&mut ScenarioFile)) -> (String, String) {
+    let e = ffsim::scenario::validate(common::preset_file(preset, edit), "t.toml").expect_err("refused");
+    (e.key, e.detail)
+}
+
+/// The positive-span check accepts the presets and names the direction a
+/// layout cannot produce; the other refusals name their key.
+#[test]
+fn bad_thruster_sets_are_refused_with_their_key() {
+    use ffsim::scenario::schema::{LayoutName, ThrusterSection};
+    for layout in [LayoutName::Pairs12, LayoutName::Corners8] {
+        let s = common::preset(Preset::FormationKeepingFeep, |f| {
+            let a = f.deputies[0].actuators.as_mut().unwrap();
+            a.layout = layout;
+            a.control = ffsim::scenario::schema::ControlModeName::Allocated;
+            let w = &mut common::control(f, 0).weights;
+            (w.thrust_n, w.force_n, w.torque_n_m) = (None, Some(1e-4), Some(5e-5));
+        });
+        assert!(s.deputies[0].actuators.thrusters().is_some());
+    }
+    // pairs12 as a custom layout, less its first thruster (+x at (0, 0.5, 0)):
+    // the other +x thruster, at (0, −0.5, 0), comes with a +z torque that
+    // nothing left can cancel, so +x force is out of reach (the first of
+    // the twelve signed axes checked that is).
+    let custom = |skip: usize| {
+        move |f: &mut ScenarioFile| {
+            let a = f.deputies[0].actuators.as_mut().unwrap();
+            a.layout = LayoutName::Custom;
+            a.thrusters = ffsim::actuators::layout::pairs12(ThrusterPreset::Feep.model())
+                .iter()
+                .enumerate()
+                .filter(|(i, _)| *i != skip)
+                .map(|(_, t)| ThrusterSection {
+                    position_body_m: t.position_body_m.as_slice().to_vec(),
+                    direction_body: t.direction_body.as_slice().to_vec(),
+                    ..ThrusterSection::default()
+                })
+                .collect();
+        }
+    };
+    assert!(ffsim::scenario::validate(common::preset_file(Preset::FormationKeepingFeep, custom(99)), "t").is_ok());
+    let (key, detail) = refused(Preset::FormationKeepingFeep, custom(0));
+    assert_eq!(key, "deputy[0].actuators.layout");
+    assert!(detail.contains("cannot produce +force x"), "{detail}");
+    // Coupled needs opposed pairs.
+    let (key, detail) = refused(Preset::FormationKeepingFeep, |f| {
+        f.deputies[0].actuators.as_mut().unwrap().layout = LayoutName::Corners8;
+    });
+    assert_eq!(key, "deputy[0].actuators.control");
+    assert!(detail.contains("opposed thruster pairs"), "{detail}");
+    // Unknown preset, weights of the wrong input, a minimum on-time that
+    // could never fire, a thruster key on ideal actuators.
+    let cases: Vec<(Edit, &str, &str)> = vec![
+        (
+            Box::new(|f| f.deputies[0].actuators.as_mut().unwrap().preset = Some("feeep".into())),
+            "deputy[0].actuators.preset",
+            "expected one of feep, hall, cold_gas, hydrazine",
+        ),
+        (
+            Box::new(|f| common::control(f, 0).weights.force_n = Some(1e-3)),
+            "deputy[0].control.weights.force_n",
+            "coupled thrusters take thrust_n",
+        ),
+        (Box::new(|f| common::control(f, 0).weights.thrust_n = None), "deputy[0].control.weights.thrust_n", "missing"),
+        (
+            Box::new(|f| f.deputies[0].actuators.as_mut().unwrap().min_on_time_s = Some(2.0)),
+            "deputy[0].actuators.min_on_time_s",
+            "could never fire",
+        ),
+        (
+            Box::new(|f| f.deputies[0].actuators.as_mut().unwrap().duty_cycle = Some(0.0)),
+            "deputy[0].actuators.duty_cycle",
+            "(0, 1]",
+        ),
+        (
+            Box::new(|f| f.deputies[0].actuators.as_mut().unwrap().kind = ffsim::scenario::schema::ActuatorKind::Ideal),
+            "deputy[0].actuators.preset",
+            "applies only to kind = \"thrusters\"",
+        ),
+        (
+            Box::new(|f| f.deputies[0].actuators.as_mut().unwrap().max_thrust_n = Some(-1.0)),
+            "deputy[0].actuators.max_thrust_n",
+            "a thrust in N",
+        ),
+        (
+            Box::new(|f| f.deputies[0].actuators.as_mut().unwrap().centre_of_mass_body_m = Some(vec![0.0, 1.0])),
+            "deputy[0].actuators.centre_of_mass_body_m",
+            "expected 3",
+        ),
+    ];
+    for (edit, key, says) in cases {
+        let (k, detail) = refused(Preset::FormationKeepingFeep, edit);
+        assert_eq!(k, key, "{detail}");
+        assert!(detail.contains(says), "{key}: {detail}");
+    }
+}
+
+/// What `docs/validation.md` tabulates of a thruster run.
+#[derive(Debug, Clone, Copy)]
+struct OacsRow {
+    position_rms_m: f64,
+    attitude_rms_arcsec: f64,
+    delta_v_m_s: f64,
+    propellant_kg: f64,
+    on_time_s: f64,
+    pulses: u64,
+    settled_s: Option<f64>,
+}
+
+fn oacs_row(preset: Preset) -> OacsRow {
+    let c = metrics_of(preset, |_| {});
+    let t = c.thrusters.expect("thrusters");
+    OacsRow {
+        position_rms_m: c.metrics.position_error_rms_m,
+        attitude_rms_arcsec: c.metrics.attitude_error_rms_rad / ARCSEC,
+        delta_v_m_s: t.usage.delta_v_m_s,
+        propellant_kg: t.usage.propellant_kg,
+        on_time_s: t.usage.thrusters.iter().map(|u| u.on_time_s).sum(),
+        pulses: t.usage.thrusters.iter().map(|u| u.pulses).sum(),
+        settled_s: c.metrics.settling_time_s,
+    }
+}
+
+/// `value` within `fraction` of `expected`.
+fn near(what: &str, value: f64, expected: f64, fraction: f64) {
+    assert!((value / expected - 1.0).abs() <= fraction, "{what}: {value:e}, expected {expected:e} ± {fraction}");
+}
+
+/// The three sample OACS of the thesis on the sample mission (the table of
+/// `docs/validation.md`), each from the same FEEP-sized initial errors,
+/// errors after 4 h: FEEP holds millimetres and arcseconds; Hall and cold
+/// gas are limited by their minimum impulse bits (50 ms at 5 mN, 10 ms at
+/// 50 mN), the pointing cost of pulsing.
+#[test]
+fn the_three_sample_oacs() {
+    let rows = [
+        (Preset::FormationKeepingFeep, [6.78e-4, 1.47, 1.82e-2, 3.71e-5, 4.93e5, 2057.0]),
+        (Preset::FormationKeepingHall, [4.0e-4, 16.6, 2.60e-2, 2.12e-4, 551.0, 9783.0]),
+        (Preset::FormationKeepingColdGas, [9.64e-4, 35.9, 6.46e-2, 1.22e-2, 155.0, 14416.0]),
+    ];
+    for (preset, expected) in rows {
+        let r = oacs_row(preset);
+        println!("{preset:?}: {r:?}");
+        let what = |q: &str| format!("{preset:?} {q}");
+        near(&what("position RMS"), r.position_rms_m, expected[0], 0.1);
+        near(&what("attitude RMS"), r.attitude_rms_arcsec, expected[1], 0.1);
+        near(&what("delta-v"), r.delta_v_m_s, expected[2], 0.05);
+        near(&what("propellant"), r.propellant_kg, expected[3], 0.05);
+        near(&what("on-time"), r.on_time_s, expected[4], 0.05);
+        near(&what("pulses"), r.pulses as f64, expected[5], 0.1);
+        assert!(r.settled_s.is_some(), "{preset:?} settles");
+    }
+}
+
+/// Hall thrusters fly the trailing formation (three days) and hydrazine the
+/// orbital reconfiguration (as `docs/validation.md` gives them).
+#[test]
+fn hall_trails_and_hydrazine_reconfigures() {
+    let trailing = oacs_row(Preset::TrailingHall);
+    println!("trailing: {trailing:?}");
+    near("trailing position RMS", trailing.position_rms_m, 1.39e-3, 0.1);
+    near("trailing attitude RMS", trailing.attitude_rms_arcsec, 10.4, 0.1);
+    near("trailing delta-v", trailing.delta_v_m_s, 2.01, 0.05);
+    near("trailing propellant", trailing.propellant_kg, 1.64e-2, 0.05);
+    let reconfiguration = oacs_row(Preset::OrbitalReconfigurationHydrazine);
+    println!("reconfiguration: {reconfiguration:?}");
+    near("reconfiguration position RMS", reconfiguration.position_rms_m, 0.244, 0.1);
+    near("reconfiguration attitude RMS", reconfiguration.attitude_rms_arcsec, 297.0, 0.15);
+    near("reconfiguration delta-v", reconfiguration.delta_v_m_s, 8.30, 0.05);
+    near("reconfiguration propellant", reconfiguration.propellant_kg, 0.460, 0.05);
+}
