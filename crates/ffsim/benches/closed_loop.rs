@@ -8,6 +8,9 @@
 //!   by twelve FEEP thrusters (throttled, lagged, noisy) and by twelve
 //!   pulsed cold-gas thrusters (pulse-width modulated: every valve closing
 //!   an integration boundary), `scenarios/leo-formation-keeping-{feep,cold-gas}.toml`.
+//! - `allocation/{pairs12,corners8}`: one minimum-propellant allocation of
+//!   a wrench within authority (`actuators::allocation::Allocator`), the
+//!   wrench turning from call to call.
 //! - `sdre_update/order`: one tick of `SdreController::command` with a gain
 //!   update, orders 12, 15, 18, 21, along a slowly varying error state (the
 //!   warm start's steady state).
@@ -57,11 +60,48 @@ fn one_day(c: &mut Criterion) {
     {
         let thrusters = common::preset(preset, |_| {});
         let summary = run(&thrusters, |_| Ok(())).unwrap();
+        let w = &summary.deputies[0].control.as_ref().unwrap().wall_time_s;
         println!(
-            "{name}: {:.3} s wall; truth {:.3} s; {} integrator steps",
-            summary.wall_time_s, summary.wall_time_truth_s, summary.integrator.accepted_steps
+            "{name}: {:.3} s wall; truth {:.3} s; flight software {:.3} s (gain updates {:.3} s); {} integrator steps",
+            summary.wall_time_s,
+            summary.wall_time_truth_s,
+            w.flight_software,
+            w.care,
+            summary.integrator.accepted_steps
         );
         group.bench_function(name, |b| b.iter(|| black_box(run(&thrusters, |_| Ok(())).unwrap())));
+    }
+    group.finish();
+}
+
+fn allocation(c: &mut Criterion) {
+    use ffsim::actuators::allocation::Allocator;
+    use ffsim::actuators::layout::{corners8, pairs12, wrench_matrix};
+    use ffsim::actuators::thruster::Preset as ThrusterPreset;
+    let mut group = c.benchmark_group("allocation");
+    group.sample_size(30).measurement_time(Duration::from_secs(3));
+    let model = ThrusterPreset::Feep.model();
+    for (name, set) in [("pairs12", pairs12(model)), ("corners8", corners8(model))] {
+        let w = wrench_matrix(&set, &Vector3::zeros());
+        let costs = set.iter().map(|t| t.flow_per_newton()).collect();
+        let mut allocator = Allocator::new(w, vec![model.max_thrust_n; set.len()], costs).unwrap();
+        let mut out = vec![0.0; set.len()];
+        let mut k = 0u64;
+        group.bench_function(name, |b| {
+            b.iter(|| {
+                k += 1;
+                let phi = k as f64 * 0.01;
+                let wrench = nalgebra::Vector6::new(
+                    5e-6 * phi.cos(),
+                    -3e-6 * phi.sin(),
+                    4e-6,
+                    1e-6 * phi.sin(),
+                    -2e-6,
+                    1.5e-6 * phi.cos(),
+                );
+                black_box(allocator.allocate(&wrench, &mut out).unwrap())
+            })
+        });
     }
     group.finish();
 }
@@ -108,5 +148,5 @@ fn sdre_update(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, one_day, sdre_update);
+criterion_group!(benches, one_day, allocation, sdre_update);
 criterion_main!(benches);

@@ -40,6 +40,7 @@ fn force_only_pairs() -> ThrusterSet {
         thrusters,
         centre_of_mass_body_m: Vector3::zeros(),
         model_centre_of_mass_body_m: Vector3::zeros(),
+        tank: None,
         control: ControlMode::Coupled,
         duty_cycle: 1.0,
         schmitt_trigger: false,
@@ -276,7 +277,9 @@ fn feep_dispersed_cases_converge() {
 #[test]
 #[ignore]
 fn feep_campaign_of_200() {
-    feep_campaign(200);
+    let (worst_position, worst_attitude) = feep_campaign(200);
+    near("worst position RMS", worst_position, 4.29e-4, 0.1);
+    near("worst attitude RMS", worst_attitude / ARCSEC, 1.53, 0.1);
 }
 
 /// An edit of a scenario file.
@@ -453,4 +456,101 @@ fn hall_trails_and_hydrazine_reconfigures() {
     near("reconfiguration attitude RMS", reconfiguration.attitude_rms_arcsec, 297.0, 0.15);
     near("reconfiguration delta-v", reconfiguration.delta_v_m_s, 8.30, 0.05);
     near("reconfiguration propellant", reconfiguration.propellant_kg, 0.460, 0.05);
+}
+
+/// A FEEP loop with tight error sizes (5 cm, 0.1 mm/s, 0.01°, 0.001 deg/s:
+/// its first command 173 times the authority, and the run drifts away) is
+/// warned about before the run; the shipped FEEP tuning (4 times) is not.
+#[test]
+fn a_loop_tuned_beyond_its_authority_is_warned_about() {
+    let warned = |edit: fn(&mut ScenarioFile)| {
+        let s = common::preset(Preset::FormationKeepingFeep, edit);
+        ffsim::sim::preflight(&s).unwrap().warnings.into_iter().filter(|w| w.contains("can give")).collect::<Vec<_>>()
+    };
+    assert!(warned(|_| {}).is_empty());
+    let w = warned(|f| {
+        let w = &mut common::control(f, 0).weights;
+        (w.position_m, w.velocity_m_s, w.attitude_deg, w.rate_deg_s) = (0.05, 1e-4, 0.01, 0.001);
+    });
+    assert_eq!(w.len(), 1, "{w:?}");
+    assert!(w[0].contains("asks 173 times what the thrusters can give (12 × feep"), "{}", w[0]);
+    // And it does drift away: tens of metres in two hours.
+    let m = metrics_of(Preset::FormationKeepingFeep, |f| {
+        f.duration_s = 7200.0;
+        let c = common::control(f, 0);
+        c.settling_time_s = Some(3600.0);
+        let w = &mut c.weights;
+        (w.position_m, w.velocity_m_s, w.attitude_deg, w.rate_deg_s) = (0.05, 1e-4, 0.01, 0.001);
+    });
+    assert!(m.metrics.position_error_max_m > 50.0, "{}", m.metrics.position_error_max_m);
+    assert_eq!(m.thrusters.unwrap().usage.thrust_saturation_fraction, 1.0);
+}
+
+/// The shipped scenario `preset` flown with `control = "allocated"`: the
+/// SDRE commands the wrench (sizes one pair's force and torque), the LP
+/// allocates it.
+fn allocated(preset: Preset, force_n: f64, torque_n_m: f64) -> OacsRow {
+    let c = metrics_of(preset, |f| {
+        f.deputies[0].actuators.as_mut().unwrap().control = ffsim::scenario::schema::ControlModeName::Allocated;
+        let w = &mut common::control(f, 0).weights;
+        (w.thrust_n, w.force_n, w.torque_n_m) = (None, Some(force_n), Some(torque_n_m));
+    });
+    let t = c.thrusters.expect("thrusters");
+    OacsRow {
+        position_rms_m: c.metrics.position_error_rms_m,
+        attitude_rms_arcsec: c.metrics.attitude_error_rms_rad / ARCSEC,
+        delta_v_m_s: t.usage.delta_v_m_s,
+        propellant_kg: t.usage.propellant_kg,
+        on_time_s: t.usage.thrusters.iter().map(|u| u.on_time_s).sum(),
+        pulses: t.usage.thrusters.iter().map(|u| u.pulses).sum(),
+        settled_s: c.metrics.settling_time_s,
+    }
+}
+
+/// Coupled against allocated on the same pairs12 hardware, the input sizes
+/// one pair's force and torque (`docs/validation.md`): allocated spends
+/// less (the LP's minimum propellant), coupled points better (its gain
+/// knows which firings make which torques) and, with FEEP, holds position
+/// better. The coupled numbers are `the_three_sample_oacs`'.
+#[test]
+fn coupled_and_allocated_control() {
+    let feep = allocated(Preset::FormationKeepingFeep, 1e-4, 5e-5);
+    println!("FEEP allocated: {feep:?}");
+    near("FEEP allocated position RMS", feep.position_rms_m, 2.52e-3, 0.1);
+    near("FEEP allocated attitude RMS", feep.attitude_rms_arcsec, 1.97, 0.1);
+    near("FEEP allocated propellant", feep.propellant_kg, 3.37e-5, 0.05);
+    let cold = allocated(Preset::FormationKeepingColdGas, 1e-2, 5e-3);
+    println!("cold gas allocated: {cold:?}");
+    near("cold gas allocated position RMS", cold.position_rms_m, 9.54e-4, 0.1);
+    near("cold gas allocated attitude RMS", cold.attitude_rms_arcsec, 57.7, 0.1);
+    near("cold gas allocated propellant", cold.propellant_kg, 5.61e-3, 0.05);
+}
+
+/// A tank position moves the true centre of mass as propellant is spent
+/// (hydrazine: half a kilogram in six hours moves it by 0.46/119.5 of the
+/// tank's offset, 1.2 mm for a tank 0.3 m off): the run flies it, and the
+/// flight software, keeping the centre of mass it was given, holds as well.
+#[test]
+fn a_tank_moves_the_centre_of_mass() {
+    let without = oacs_row(Preset::OrbitalReconfigurationHydrazine);
+    let c = metrics_of(Preset::OrbitalReconfigurationHydrazine, |f| {
+        f.deputies[0].actuators.as_mut().unwrap().tank_position_body_m = Some(vec![0.0, 0.0, -0.3]);
+    });
+    let with = c.metrics;
+    println!(
+        "without {:?}; with {:e} m, {} arcsec",
+        without,
+        with.position_error_rms_m,
+        with.attitude_error_rms_rad / ARCSEC
+    );
+    assert_ne!(with.position_error_rms_m, without.position_rms_m, "the tank is flown");
+    near("position RMS with a tank", with.position_error_rms_m, without.position_rms_m, 0.05);
+    near("attitude RMS with a tank", with.attitude_error_rms_rad / ARCSEC, without.attitude_rms_arcsec, 0.2);
+    let (key, _) = refused(Preset::FormationKeeping, |f| {
+        f.deputies[0].actuators = Some(ffsim::scenario::schema::ActuatorsSection {
+            tank_position_body_m: Some(vec![0.0; 3]),
+            ..Default::default()
+        });
+    });
+    assert_eq!(key, "deputy[0].actuators.tank_position_body_m");
 }

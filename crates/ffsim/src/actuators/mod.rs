@@ -78,6 +78,12 @@ pub trait Actuators: Debug + Send {
     /// over `period_s`.
     fn schedule(&mut self, command: &Command, period_s: f64, out: &mut Schedule);
 
+    /// The propellant spent so far by the truth, kg, told before each
+    /// schedule (a moving centre of mass; nothing for ideal actuators).
+    fn spent(&mut self, propellant_kg: f64) {
+        let _ = propellant_kg;
+    }
+
     /// Count segment `segment` of `schedule` as flown for `duration_s` from
     /// a mass of `mass_kg` (the thruster use of the run).
     fn record(&mut self, schedule: &Schedule, segment: usize, duration_s: f64, mass_kg: f64) {

@@ -31,6 +31,10 @@
 //!    `τ = Σ fᵢ (rᵢ − r_cm) × dᵢ'` with dᵢ' the misaligned directions about
 //!    the true centre of mass, and `ṁ = −Σ fᵢ / (Ispᵢ g₀)`.
 //!
+//! With a tank position the true centre of mass moves as propellant is
+//! spent ([`Tank::centre_of_mass`]) and the arms follow it at every tick;
+//! the flight software keeps the centre of mass it was given.
+//!
 //! Dispersions (misalignment, scale) are drawn once from the seed's stream
 //! 0, the noise from its stream 1: the same seed, the same hardware and
 //! noise.
@@ -75,6 +79,10 @@ pub struct ThrusterSet {
     pub centre_of_mass_body_m: Vector3<f64>,
     /// The centre of mass the allocation assumes (the flight software's), m.
     pub model_centre_of_mass_body_m: Vector3<f64>,
+    /// Where the propellant is (body axes, m) and the mass at the epoch
+    /// (kg): the true centre of mass moves as it is spent,
+    /// `r_cm = (m₀ r_cm,0 − Δm r_tank)/(m₀ − Δm)` (none: it does not).
+    pub tank: Option<Tank>,
     pub control: ControlMode,
     /// δ ∈ (0, 1].
     pub duty_cycle: f64,
@@ -84,6 +92,25 @@ pub struct ThrusterSet {
     /// For the summary: the preset named (`custom` if none) and the layout.
     pub preset: &'static str,
     pub layout: LayoutKind,
+}
+
+/// The propellant tank: its position and the mass at the epoch.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tank {
+    pub position_body_m: Vector3<f64>,
+    pub epoch_mass_kg: f64,
+}
+
+impl Tank {
+    /// The centre of mass after `spent_kg` of propellant, from `initial`
+    /// (the centre of mass at the epoch).
+    pub fn centre_of_mass(&self, initial: &Vector3<f64>, spent_kg: f64) -> Vector3<f64> {
+        let m = self.epoch_mass_kg - spent_kg;
+        if m.is_nan() || m <= 0.0 {
+            return *initial;
+        }
+        (initial * self.epoch_mass_kg - self.position_body_m * spent_kg) / m
+    }
 }
 
 /// The set cannot be flown.
@@ -148,12 +175,7 @@ impl Thrusters {
             directions.push(misaligned(&t.direction_body, t.model.misalignment_deg.to_radians(), &mut dispersions));
             scales.push(1.0 + t.model.scale_error * dispersions.normal());
         }
-        let arms = set
-            .thrusters
-            .iter()
-            .zip(&directions)
-            .map(|(t, d)| (t.position_body_m - set.centre_of_mass_body_m).cross(d))
-            .collect();
+        let arms = vec![Vector3::zeros(); n];
         Ok(Self {
             flows: set.thrusters.iter().map(Thruster::flow_per_newton).collect(),
             noise: SeededRng::stream(set.seed, 1),
@@ -169,6 +191,22 @@ impl Thrusters {
             usage: ThrusterUsage::new(n),
             set,
         })
+        .map(|mut t| {
+            t.place_arms(&t.set.centre_of_mass_body_m.clone());
+            t
+        })
+    }
+
+    /// The hardware's torque arms about `centre_of_mass_body_m`.
+    fn place_arms(&mut self, centre_of_mass_body_m: &Vector3<f64>) {
+        for ((arm, t), d) in self.arms.iter_mut().zip(&self.set.thrusters).zip(&self.directions) {
+            *arm = (t.position_body_m - centre_of_mass_body_m).cross(d);
+        }
+    }
+
+    /// Thruster i's true torque arm now (per newton, body axes, m).
+    pub fn arm(&self, i: usize) -> Vector3<f64> {
+        self.arms[i]
     }
 
     /// The set as configured.
@@ -181,6 +219,31 @@ impl Thrusters {
         match &self.mapping {
             Mapping::Pairs(p) => p.len(),
             Mapping::Allocation(_) => 6,
+        }
+    }
+
+    /// How many times the thrusters' authority `inputs` asks for (≤ 1:
+    /// within it): the largest pair level over its thruster's δ f_max, or
+    /// the inverse of the allocation's scale (infinite for a direction the
+    /// set cannot produce).
+    pub fn overdrive(&mut self, inputs: &[f64]) -> f64 {
+        let duty = self.set.duty_cycle;
+        match &mut self.mapping {
+            Mapping::Pairs(pairs) => pairs
+                .iter()
+                .zip(inputs)
+                .map(|(p, u)| {
+                    let t = if *u > 0.0 { p.plus } else { p.minus };
+                    u.abs() / (duty * self.set.thrusters[t].model.max_thrust_n)
+                })
+                .fold(0.0, f64::max),
+            Mapping::Allocation(allocator) => {
+                let w = Vector6::from_iterator(inputs.iter().copied());
+                match allocator.allocate(&w, &mut self.mean) {
+                    Ok(a) if a.scale > 0.0 => 1.0 / a.scale,
+                    _ => f64::INFINITY,
+                }
+            }
         }
     }
 
@@ -336,6 +399,13 @@ impl Actuators for Thrusters {
                 out.open.push(open);
             }
             out.segments.push(segment);
+        }
+    }
+
+    fn spent(&mut self, propellant_kg: f64) {
+        if let Some(tank) = self.set.tank {
+            let com = tank.centre_of_mass(&self.set.centre_of_mass_body_m, propellant_kg);
+            self.place_arms(&com);
         }
     }
 

@@ -9,7 +9,7 @@ use super::ScenarioError;
 use crate::actuators::allocation::missing_direction;
 use crate::actuators::layout::{corners8, opposed_pairs, pair_actuation, pairs12, wrench_matrix, LayoutKind};
 use crate::actuators::thruster::{Firing, Preset, Thruster, ThrusterModel};
-use crate::actuators::thrusters::{ControlMode, ThrusterSet};
+use crate::actuators::thrusters::{ControlMode, Tank, ThrusterSet};
 use crate::gnc::model::ActuationModel;
 use nalgebra::Vector3;
 
@@ -64,6 +64,7 @@ pub(super) fn actuators(
     section: Option<&ActuatorsSection>,
     model_com: Option<&Vec<f64>>,
     period_s: f64,
+    epoch_mass_kg: f64,
 ) -> Result<ActuatorSetup, ScenarioError> {
     let k = |field: &str| format!("{key}.actuators.{field}");
     let model_key = format!("{key}.control.model.centre_of_mass_body_m");
@@ -143,6 +144,12 @@ pub(super) fn actuators(
     };
     let com = centre_of_mass(c, &k("centre_of_mass_body_m"), a.centre_of_mass_body_m.as_ref(), &Vector3::zeros())?;
     let model_com = centre_of_mass(c, &model_key, model_com, &com)?;
+    let tank = match &a.tank_position_body_m {
+        None => None,
+        Some(v) => {
+            Some(Tank { position_body_m: centre_of_mass(c, &k("tank_position_body_m"), Some(v), &com)?, epoch_mass_kg })
+        }
+    };
     if let Some(missing) = missing_direction(&wrench_matrix(&thrusters, &com)) {
         return Err(c.error(
             &k("layout"),
@@ -176,6 +183,7 @@ pub(super) fn actuators(
         thrusters,
         centre_of_mass_body_m: com,
         model_centre_of_mass_body_m: model_com,
+        tank,
         control,
         duty_cycle,
         schmitt_trigger: a.schmitt_trigger,
@@ -194,6 +202,7 @@ fn refuse_thruster_keys(c: &Checker, key: &str, a: &ActuatorsSection) -> Result<
         ("duty_cycle", a.duty_cycle.is_some()),
         ("seed", a.seed.is_some()),
         ("centre_of_mass_body_m", a.centre_of_mass_body_m.is_some()),
+        ("tank_position_body_m", a.tank_position_body_m.is_some()),
         ("thruster", !a.thrusters.is_empty()),
         ("schmitt_trigger", a.schmitt_trigger),
         ("layout", a.layout != LayoutName::default()),

@@ -260,6 +260,9 @@ pub struct ActuatorsSection {
     pub seed: Option<u64>,
     /// Centre of mass from the layout origin, body axes, m (default 0).
     pub centre_of_mass_body_m: Option<Vec<f64>>,
+    /// Where the propellant's mass is, body axes from the layout origin, m
+    /// (default: none, the centre of mass does not move).
+    pub tank_position_body_m: Option<Vec<f64>>,
     // Overrides of the preset for every thruster (the keys of [`ThrusterValues`]).
     /// `true`: on/off at the maximum thrust (chemical); `false`: throttled.
     pub pulsed: Option<bool>,

@@ -128,6 +128,7 @@ pub fn validate(file: ScenarioFile, source: &str) -> Result<Scenario, ScenarioEr
             raw.actuators.as_ref(),
             raw.control.as_ref().and_then(|control| control.model.centre_of_mass_body_m.as_ref()),
             control_period_s,
+            spacecraft.mass_kg,
         )?;
         let control = match &raw.control {
             Some(control) => Some(super::control::deputy_control(

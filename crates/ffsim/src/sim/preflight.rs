@@ -21,6 +21,10 @@
 //!   initial state is unstable (the spectral radius of Φ − ΓK at least 1).
 //!   The limits were measured on the sample mission's loop:
 //!   `docs/validation.md`.
+//! - **Authority.** With thrusters, the first command is compared with what
+//!   they can give ([`Thrusters::overdrive`]): beyond [`OVERDRIVE_WARNING`]
+//!   times, a warning (the run starts saturated, and a loop tuned far
+//!   beyond its authority can drift away).
 //! - **Keep-out of the targets.** Each target path is sampled over the run
 //!   (a sample per tick, or [`KEEP_OUT_SAMPLES_PER_ORBIT`] per orbit if that
 //!   is fewer, and at the guidance events; a J2-free target propagated in
@@ -39,6 +43,7 @@
 use super::closest::{hermite, PathSample, EIGHTHS};
 use super::setup::{build, gravity_model};
 use super::SimError;
+use crate::actuators::thrusters::{ThrusterSet, Thrusters};
 use crate::astro::constants::R_EARTH;
 use crate::astro::propagation::propagate_two_body;
 use crate::dynamics::formation::SpacecraftTruth;
@@ -213,6 +218,9 @@ pub fn preflight_with(scenario: &Scenario, interrupt: Option<&AtomicBool>) -> Re
                 (truth_rates, model_rates.filter(|_| differ))
             }
         };
+        if let Some(set) = deputy.actuators.thrusters() {
+            authority_warning(&deputy.name, set, probe.command().inputs.as_slice(), &mut out.warnings);
+        }
         started.push(probe.guidance().clone());
         let check = LoopCheck { rates, model_rates, period_s: config.period_s };
         if let (Some(r), Some(fraction)) = (rates, check.fraction_of_nyquist()) {
@@ -269,6 +277,25 @@ pub fn preflight_with(scenario: &Scenario, interrupt: Option<&AtomicBool>) -> Re
     target_paths(scenario, &chief, started, interrupt, &mut out)?;
     settings_warnings(scenario, &mut out.warnings);
     Ok(out)
+}
+
+/// A first command beyond this many times the thrusters' authority is
+/// warned about.
+pub const OVERDRIVE_WARNING: f64 = 10.0;
+
+/// The warning for a loop whose first command is far beyond its thrusters'
+/// authority (`inputs`, the probe's first command).
+fn authority_warning(name: &str, set: &ThrusterSet, inputs: &[f64], warnings: &mut Vec<String>) {
+    let Ok(mut thrusters) = Thrusters::new(set.clone()) else { return };
+    let ratio = thrusters.overdrive(inputs);
+    if ratio > OVERDRIVE_WARNING {
+        warnings.push(format!(
+            "{name}: the first command asks {ratio:.0} times what the thrusters can give ({} × {}, duty cycle {}): the run starts saturated, the whole command scaled down with its direction kept, and a loop tuned beyond its authority can leave too little for the position and drift away; size [deputy.control.weights] for the authority (user guide, \"Weights for the authority\")",
+            set.thrusters.len(),
+            set.preset,
+            set.duty_cycle
+        ));
+    }
 }
 
 /// The sample times: `k·step` up to `end`, merged in order with the events

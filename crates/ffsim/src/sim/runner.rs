@@ -341,6 +341,7 @@ impl Simulation {
                 .fsw
                 .tick(t, &d.measurements)
                 .map_err(|source| StopReason::FlightSoftware { deputy: d.name.clone(), source })?;
+            d.actuators.spent(own.propellant_kg);
             d.actuators.schedule(command, period, &mut d.schedule);
             d.fsw.spend_propellant(d.schedule.commanded_propellant_kg);
             d.metrics

@@ -21,6 +21,7 @@ fn set(model: ThrusterModel, control: ControlMode, duty_cycle: f64) -> ThrusterS
         thrusters,
         centre_of_mass_body_m: Vector3::zeros(),
         model_centre_of_mass_body_m: Vector3::zeros(),
+        tank: None,
         control,
         duty_cycle,
         schmitt_trigger: false,
@@ -231,4 +232,23 @@ fn the_lag_mean_is_exact() {
 fn coupled_needs_pairs() {
     let config = ThrusterSet { control: ControlMode::Coupled, ..set(clean(Preset::Feep), ControlMode::Allocated, 1.0) };
     assert!(matches!(Thrusters::new(config), Err(ThrusterSetupError::Unpaired(0))));
+}
+
+/// With a tank, the true arms follow the centre of mass as propellant is
+/// spent: (m₀ r₀ − Δm r_tank)/(m₀ − Δm).
+#[test]
+fn the_arms_follow_a_moving_centre_of_mass() {
+    let mut config = set(clean(Preset::Feep), ControlMode::Coupled, 1.0);
+    config.centre_of_mass_body_m = Vector3::new(0.01, 0.0, 0.0);
+    config.tank = Some(Tank { position_body_m: Vector3::new(0.0, 0.0, -0.3), epoch_mass_kg: 100.0 });
+    let mut t = Thrusters::new(config).unwrap();
+    let arm0 = t.arm(0);
+    assert!((arm0 - Vector3::new(-0.01, 0.5, 0.0).cross(&Vector3::x())).norm() < 1e-16);
+    t.spent(10.0);
+    // (100 (0.01, 0, 0) − 10 (0, 0, −0.3)) / 90 = (1/90, 0, 1/30).
+    let com = Vector3::new(1.0 / 90.0, 0.0, 1.0 / 30.0);
+    assert!((t.arm(0) - (Vector3::new(0.0, 0.5, 0.0) - com).cross(&Vector3::x())).norm() < 1e-16);
+    // Ideal: nothing moves; a tank emptier than the spacecraft keeps the arm.
+    t.spent(100.0);
+    assert_eq!(t.arm(0), arm0);
 }
