@@ -424,7 +424,7 @@ fn the_three_sample_oacs() {
     let rows = [
         (Preset::FormationKeepingFeep, [6.78e-4, 1.47, 1.82e-2, 3.71e-5, 4.93e5, 2057.0]),
         (Preset::FormationKeepingHall, [4.0e-4, 16.6, 2.60e-2, 2.12e-4, 551.0, 9783.0]),
-        (Preset::FormationKeepingColdGas, [9.64e-4, 35.9, 6.46e-2, 1.22e-2, 155.0, 14416.0]),
+        (Preset::FormationKeepingColdGas, [9.45e-4, 41.2, 3.86e-2, 7.26e-3, 92.6, 8090.0]),
     ];
     for (preset, expected) in rows {
         let r = oacs_row(preset);
@@ -521,9 +521,9 @@ fn coupled_and_allocated_control() {
     near("FEEP allocated propellant", feep.propellant_kg, 3.37e-5, 0.05);
     let cold = allocated(Preset::FormationKeepingColdGas, 1e-2, 5e-3);
     println!("cold gas allocated: {cold:?}");
-    near("cold gas allocated position RMS", cold.position_rms_m, 9.54e-4, 0.1);
-    near("cold gas allocated attitude RMS", cold.attitude_rms_arcsec, 57.7, 0.1);
-    near("cold gas allocated propellant", cold.propellant_kg, 5.61e-3, 0.05);
+    near("cold gas allocated position RMS", cold.position_rms_m, 9.71e-4, 0.1);
+    near("cold gas allocated attitude RMS", cold.attitude_rms_arcsec, 66.4, 0.1);
+    near("cold gas allocated propellant", cold.propellant_kg, 4.95e-3, 0.05);
 }
 
 /// A tank position moves the true centre of mass as propellant is spent
@@ -553,4 +553,25 @@ fn a_tank_moves_the_centre_of_mass() {
         });
     });
     assert_eq!(key, "deputy[0].actuators.tank_position_body_m");
+}
+
+/// The flight software's mass is its own: its configuration's, less the
+/// propellant of the firings it commanded (nominal levels and on-times) —
+/// close to the truth's spent mass, not equal to it (the lag, noise and
+/// resolution are the hardware's).
+#[test]
+fn the_flight_software_counts_its_own_propellant() {
+    // FEEP: one segment per tick, so ticks and whole-second steps fly it.
+    let scenario = common::preset(Preset::FormationKeepingFeep, |f| f.duration_s = 600.0);
+    let m0 = scenario.deputies[0].spacecraft.mass_kg;
+    let mut sim = ffsim::sim::Simulation::new(&scenario).unwrap();
+    for k in 0..600 {
+        sim.tick().unwrap();
+        sim.advance_to((k + 1) as f64).unwrap();
+    }
+    let believed = m0 - sim.flight_software("deputy1").unwrap().constants().mass_kg;
+    let spent = SpacecraftTruth::read(sim.state(), 1).propellant_kg;
+    println!("flight software {believed:e} kg, truth {spent:e} kg");
+    assert!(believed > 0.0 && believed != spent);
+    near("the flight software's propellant", believed, spent, 1e-3);
 }

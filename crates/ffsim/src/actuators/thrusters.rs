@@ -175,13 +175,12 @@ impl Thrusters {
             directions.push(misaligned(&t.direction_body, t.model.misalignment_deg.to_radians(), &mut dispersions));
             scales.push(1.0 + t.model.scale_error * dispersions.normal());
         }
-        let arms = vec![Vector3::zeros(); n];
-        Ok(Self {
+        let mut thrusters = Self {
             flows: set.thrusters.iter().map(Thruster::flow_per_newton).collect(),
             noise: SeededRng::stream(set.seed, 1),
             mapping,
             directions,
-            arms,
+            arms: vec![Vector3::zeros(); n],
             scales,
             lagged: vec![0.0; n],
             fired: vec![false; n],
@@ -190,11 +189,10 @@ impl Thrusters {
             bounds: Vec::with_capacity(n + 2),
             usage: ThrusterUsage::new(n),
             set,
-        })
-        .map(|mut t| {
-            t.place_arms(&t.set.centre_of_mass_body_m.clone());
-            t
-        })
+        };
+        let centre_of_mass = thrusters.set.centre_of_mass_body_m;
+        thrusters.place_arms(&centre_of_mass);
+        Ok(thrusters)
     }
 
     /// The hardware's torque arms about `centre_of_mass_body_m`.
