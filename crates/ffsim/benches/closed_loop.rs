@@ -77,7 +77,7 @@ fn one_day(c: &mut Criterion) {
 fn allocation(c: &mut Criterion) {
     use ffsim::actuators::allocation::Allocator;
     use ffsim::actuators::layout::{corners8, pairs12, wrench_matrix};
-    use ffsim::actuators::thruster::Preset as ThrusterPreset;
+    use ffsim::actuators::thruster::ThrusterPreset;
     let mut group = c.benchmark_group("allocation");
     group.sample_size(30).measurement_time(Duration::from_secs(3));
     let model = ThrusterPreset::Feep.model();

@@ -8,7 +8,7 @@ mod common;
 
 use common::{completed, control_of, InitialErrors, ARCSEC};
 use ffsim::actuators::layout::LayoutKind;
-use ffsim::actuators::thruster::{Preset as ThrusterPreset, Thruster};
+use ffsim::actuators::thruster::{Thruster, ThrusterPreset};
 use ffsim::actuators::thrusters::{ControlMode, ThrusterSet, Thrusters};
 use ffsim::actuators::{Actuators, Schedule};
 use ffsim::astro::constants::G0;
@@ -202,8 +202,8 @@ fn a_centre_of_mass_offset_is_handled_by_the_coupled_b() {
         k.attitude_error_rms_rad / ARCSEC,
         i.attitude_error_rms_rad / ARCSEC
     );
-    // Measured: position RMS 0.68 / 0.77 / 0.78 mm, attitude RMS 1.47 /
-    // 1.50 / 4.26 arcsec (no offset / offset known / offset ignored).
+    // Measured: position RMS 0.68 / 0.77 / 0.77 mm, attitude RMS 1.48 /
+    // 1.52 / 4.30 arcsec (no offset / offset known / offset ignored).
     assert!((k.position_error_rms_m / b.position_error_rms_m - 1.0).abs() < 0.2);
     assert!((k.attitude_error_rms_rad / b.attitude_error_rms_rad - 1.0).abs() < 0.05);
     assert!(i.attitude_error_rms_rad > 2.5 * k.attitude_error_rms_rad);
@@ -271,15 +271,15 @@ fn feep_dispersed_cases_converge() {
     feep_campaign(4);
 }
 
-/// The whole campaign of the issue (200 cases, about 3 min on 2 cores in
+/// The whole campaign of the issue (200 cases, 3 min on 2 cores in
 /// release): `cargo test --release -p ffsim --test thrusters -- --ignored
 /// --nocapture feep_campaign_of_200`.
 #[test]
 #[ignore]
 fn feep_campaign_of_200() {
     let (worst_position, worst_attitude) = feep_campaign(200);
-    near("worst position RMS", worst_position, 4.29e-4, 0.1);
-    near("worst attitude RMS", worst_attitude / ARCSEC, 1.53, 0.1);
+    near("worst position RMS", worst_position, 4.32e-4, 0.1);
+    near("worst attitude RMS", worst_attitude / ARCSEC, 1.50, 0.1);
 }
 
 /// An edit of a scenario file.
@@ -327,6 +327,33 @@ fn bad_thruster_sets_are_refused_with_their_key() {
         }
     };
     assert!(ffsim::scenario::validate(common::preset_file(Preset::FormationKeepingFeep, custom(99)), "t").is_ok());
+    // Any finite non-zero direction size is a direction; a thruster 1 km out is refused.
+    let scaled = |scale: f64| {
+        move |f: &mut ScenarioFile| {
+            custom(99)(f);
+            let t = &mut f.deputies[0].actuators.as_mut().unwrap().thrusters[0];
+            t.direction_body = t.direction_body.iter().map(|x| x * scale).collect();
+        }
+    };
+    for scale in [1e200, 1e-200] {
+        let s = ffsim::scenario::validate(common::preset_file(Preset::FormationKeepingFeep, scaled(scale)), "t")
+            .unwrap_or_else(|e| panic!("{scale}: {e}"));
+        assert_eq!(s.deputies[0].actuators.thrusters().unwrap().thrusters[0].direction_body, Vector3::x());
+    }
+    let (key, detail) = refused(Preset::FormationKeepingFeep, |f| {
+        custom(99)(f);
+        f.deputies[0].actuators.as_mut().unwrap().thrusters[3].position_body_m = vec![1e3, 0.0, 0.0];
+    });
+    assert_eq!(key, "deputy[0].actuators.thruster[3].position_body_m", "{detail}");
+    // Thrusters on an uncontrolled deputy would never fire.
+    let (key, _) = refused(Preset::Pair, |f| {
+        f.deputies[0].actuators = Some(ffsim::scenario::schema::ActuatorsSection {
+            kind: ffsim::scenario::schema::ActuatorKind::Thrusters,
+            preset: Some("feep".into()),
+            ..Default::default()
+        });
+    });
+    assert_eq!(key, "deputy[0].actuators");
     let (key, detail) = refused(Preset::FormationKeepingFeep, custom(0));
     assert_eq!(key, "deputy[0].actuators.layout");
     assert!(detail.contains("cannot produce +force x"), "{detail}");
@@ -359,6 +386,11 @@ fn bad_thruster_sets_are_refused_with_their_key() {
             Box::new(|f| f.deputies[0].actuators.as_mut().unwrap().duty_cycle = Some(0.0)),
             "deputy[0].actuators.duty_cycle",
             "(0, 1]",
+        ),
+        (
+            Box::new(|f| f.deputies[0].actuators.as_mut().unwrap().duty_cycle = Some(1e-9)),
+            "deputy[0].actuators.duty_cycle",
+            "expected at least 1e-6 s",
         ),
         (
             Box::new(|f| f.deputies[0].actuators.as_mut().unwrap().kind = ffsim::scenario::schema::ActuatorKind::Ideal),
@@ -422,8 +454,8 @@ fn near(what: &str, value: f64, expected: f64, fraction: f64) {
 #[test]
 fn the_three_sample_oacs() {
     let rows = [
-        (Preset::FormationKeepingFeep, [6.78e-4, 1.47, 1.82e-2, 3.71e-5, 4.93e5, 2057.0]),
-        (Preset::FormationKeepingHall, [4.0e-4, 16.6, 2.60e-2, 2.12e-4, 551.0, 9783.0]),
+        (Preset::FormationKeepingFeep, [6.77e-4, 1.48, 1.82e-2, 3.71e-5, 4.93e5, 2046.0]),
+        (Preset::FormationKeepingHall, [4.05e-4, 16.6, 2.60e-2, 2.12e-4, 553.0, 9818.0]),
         (Preset::FormationKeepingColdGas, [9.45e-4, 41.2, 3.86e-2, 7.26e-3, 92.6, 8090.0]),
     ];
     for (preset, expected) in rows {
@@ -446,8 +478,8 @@ fn the_three_sample_oacs() {
 fn hall_trails_and_hydrazine_reconfigures() {
     let trailing = oacs_row(Preset::TrailingHall);
     println!("trailing: {trailing:?}");
-    near("trailing position RMS", trailing.position_rms_m, 1.39e-3, 0.1);
-    near("trailing attitude RMS", trailing.attitude_rms_arcsec, 10.4, 0.1);
+    near("trailing position RMS", trailing.position_rms_m, 1.27e-3, 0.1);
+    near("trailing attitude RMS", trailing.attitude_rms_arcsec, 10.5, 0.1);
     near("trailing delta-v", trailing.delta_v_m_s, 2.01, 0.05);
     near("trailing propellant", trailing.propellant_kg, 1.64e-2, 0.05);
     let reconfiguration = oacs_row(Preset::OrbitalReconfigurationHydrazine);
@@ -468,6 +500,13 @@ fn a_loop_tuned_beyond_its_authority_is_warned_about() {
         ffsim::sim::preflight(&s).unwrap().warnings.into_iter().filter(|w| w.contains("can give")).collect::<Vec<_>>()
     };
     assert!(warned(|_| {}).is_empty());
+    // The shipped tuning's first command: 4 times the authority.
+    let shipped = common::preset(Preset::FormationKeepingFeep, |_| {});
+    let mut sim = ffsim::sim::Simulation::new(&shipped).unwrap();
+    sim.tick().unwrap();
+    let first = sim.flight_software("deputy1").unwrap().command().inputs.clone();
+    let mut thrusters = Thrusters::new(shipped.deputies[0].actuators.thrusters().unwrap().clone()).unwrap();
+    near("the shipped first command's overdrive", thrusters.overdrive(first.as_slice()), 4.06, 0.05);
     let w = warned(|f| {
         let w = &mut common::control(f, 0).weights;
         (w.position_m, w.velocity_m_s, w.attitude_deg, w.rate_deg_s) = (0.05, 1e-4, 0.01, 0.001);

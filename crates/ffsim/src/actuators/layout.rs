@@ -105,6 +105,17 @@ pub struct OpposedPair {
     pub minus: usize,
 }
 
+impl OpposedPair {
+    /// The thruster a signed input `u` fires: `plus` for u > 0, else `minus`.
+    pub fn firing(&self, u: f64) -> usize {
+        if u > 0.0 {
+            self.plus
+        } else {
+            self.minus
+        }
+    }
+}
+
 /// Directions whose dot product is below this are opposite.
 const OPPOSED_DOT: f64 = -1.0 + 1e-9;
 
@@ -154,12 +165,12 @@ pub fn pair_actuation(
 #[cfg(test)]
 mod tests {
     use super::super::allocation::missing_direction;
-    use super::super::thruster::Preset;
+    use super::super::thruster::ThrusterPreset;
     use super::*;
 
     #[test]
     fn the_presets_positively_span_the_six_axes() {
-        let model = Preset::Feep.model();
+        let model = ThrusterPreset::Feep.model();
         for set in [pairs12(model), corners8(model)] {
             for t in &set {
                 assert!((t.direction_body.norm() - 1.0).abs() < 1e-15);
@@ -170,7 +181,7 @@ mod tests {
 
     #[test]
     fn pairs12_is_six_collocated_pairs_giving_the_wrench_exactly() {
-        let set = pairs12(Preset::Feep.model());
+        let set = pairs12(ThrusterPreset::Feep.model());
         let pairs = opposed_pairs(&set).unwrap();
         assert_eq!(pairs, (0..6).map(|k| OpposedPair { plus: 2 * k, minus: 2 * k + 1 }).collect::<Vec<_>>());
         let model = pair_actuation(&set, &pairs, &Vector3::zeros()).unwrap();
@@ -187,7 +198,7 @@ mod tests {
 
     #[test]
     fn corners8_needs_all_eight_and_has_no_opposed_pairs() {
-        let set = corners8(Preset::Feep.model());
+        let set = corners8(ThrusterPreset::Feep.model());
         assert!(opposed_pairs(&set).is_err());
         for t in &set {
             assert!((t.direction_body.dot(&t.position_body_m) + PRESET_ARM_M).abs() < 1e-15, "plume outward");

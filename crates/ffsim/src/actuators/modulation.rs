@@ -113,7 +113,7 @@ fn minimum_on_time(t: f64, t_min: f64, schmitt: bool, was_firing: bool) -> f64 {
 
 #[cfg(test)]
 mod tests {
-    use super::super::thruster::Preset;
+    use super::super::thruster::ThrusterPreset;
     use super::*;
 
     const WINDOW: Window = Window { period_s: 1.0, duty_cycle: 1.0, schmitt_trigger: false };
@@ -121,7 +121,7 @@ mod tests {
     /// Without quantisation the firing's impulse is the commanded one.
     #[test]
     fn the_impulse_is_kept_by_throttling_duty_cycle_and_pwm() {
-        let mut feep = Preset::Feep.model();
+        let mut feep = ThrusterPreset::Feep.model();
         feep.resolution_n = 0.0;
         for duty in [1.0, 0.5, 0.2] {
             let w = Window { duty_cycle: duty, ..WINDOW };
@@ -131,20 +131,20 @@ mod tests {
             assert!((p.level_n - 12e-6 / duty).abs() <= 1e-20);
         }
         // Hall below its minimum: PWM at 5 mN for 0.4 s gives 2 mN·s.
-        let mut hall = Preset::Hall.model();
+        let mut hall = ThrusterPreset::Hall.model();
         hall.resolution_n = 0.0;
         let p = modulate(2e-3, &hall, &WINDOW, false);
         assert_eq!(p.level_n, 5e-3);
         assert!((p.on_s - 0.4).abs() < 1e-15);
         // Hydrazine: 1 N for 37 ms gives 37 mN·s.
-        let p = modulate(37e-3, &Preset::Hydrazine.model(), &Window { period_s: 1.0, ..WINDOW }, false);
+        let p = modulate(37e-3, &ThrusterPreset::Hydrazine.model(), &Window { period_s: 1.0, ..WINDOW }, false);
         assert_eq!(p.level_n, 1.0);
         assert!((p.on_s - 0.037).abs() < 1e-15);
     }
 
     #[test]
     fn the_resolution_rounds_the_level() {
-        let feep = Preset::Feep.model(); // 0.1 µN steps
+        let feep = ThrusterPreset::Feep.model(); // 0.1 µN steps
         let p = modulate(12.34e-6, &feep, &WINDOW, false);
         assert!((p.level_n - 12.3e-6).abs() < 1e-18);
         assert_eq!(modulate(0.04e-6, &feep, &WINDOW, false), Pulse::OFF);
@@ -154,7 +154,7 @@ mod tests {
     /// the trigger starts only at 20 ms and holds down to 10 ms.
     #[test]
     fn short_firings_are_quantised_to_the_minimum_impulse_bit() {
-        let h = Preset::Hydrazine.model();
+        let h = ThrusterPreset::Hydrazine.model();
         let pwm = |mean: f64, schmitt: bool, was: bool| {
             modulate(mean, &h, &Window { schmitt_trigger: schmitt, ..WINDOW }, was).on_s
         };
@@ -168,7 +168,7 @@ mod tests {
 
     #[test]
     fn zero_or_bad_commands_do_not_fire() {
-        let h = Preset::Hydrazine.model();
+        let h = ThrusterPreset::Hydrazine.model();
         for mean in [0.0, -1.0, f64::NAN] {
             assert_eq!(modulate(mean, &h, &WINDOW, true), Pulse::OFF);
         }

@@ -46,7 +46,8 @@ pub struct ThrusterModel {
     pub isp_s: f64,
     /// First-order thrust response time constant, s (0: instantaneous).
     pub time_constant_s: f64,
-    /// White thrust noise, 1σ, N (one deviate per constant segment).
+    /// White thrust noise, 1σ, N (one deviate per control period, held
+    /// while the thruster is open).
     pub noise_n: f64,
     /// Thrust command resolution, N (0: continuous).
     pub resolution_n: f64,
@@ -61,16 +62,17 @@ pub struct ThrusterModel {
 
 /// The thruster classes with presets.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Preset {
+pub enum ThrusterPreset {
     Feep,
     Hall,
     ColdGas,
     Hydrazine,
 }
 
-impl Preset {
+impl ThrusterPreset {
     /// Every preset, in the order the docs list them.
-    pub const ALL: [Preset; 4] = [Preset::Feep, Preset::Hall, Preset::ColdGas, Preset::Hydrazine];
+    pub const ALL: [ThrusterPreset; 4] =
+        [ThrusterPreset::Feep, ThrusterPreset::Hall, ThrusterPreset::ColdGas, ThrusterPreset::Hydrazine];
 
     /// The scenario's name of it.
     pub fn name(self) -> &'static str {
@@ -182,17 +184,17 @@ mod tests {
 
     #[test]
     fn presets_are_named_and_physical() {
-        for p in Preset::ALL {
-            assert_eq!(Preset::from_name(p.name()), Some(p));
+        for p in ThrusterPreset::ALL {
+            assert_eq!(ThrusterPreset::from_name(p.name()), Some(p));
             let m = p.model();
             assert!(m.max_thrust_n > m.min_thrust_n && m.min_thrust_n >= 0.0 && m.isp_s > 0.0);
         }
-        assert_eq!(Preset::from_name("feeep"), None);
+        assert_eq!(ThrusterPreset::from_name("feeep"), None);
         // The classes as the issue sizes them: FEEP µN, Hall mN with a
         // minimum, chemical pulsed 10 mN – 1 N with tens of ms on-time.
-        assert!(Preset::Feep.model().max_thrust_n <= 1e-3);
-        assert!(Preset::Hall.model().min_thrust_n > 0.0);
-        for p in [Preset::ColdGas, Preset::Hydrazine] {
+        assert!(ThrusterPreset::Feep.model().max_thrust_n <= 1e-3);
+        assert!(ThrusterPreset::Hall.model().min_thrust_n > 0.0);
+        for p in [ThrusterPreset::ColdGas, ThrusterPreset::Hydrazine] {
             let m = p.model();
             assert_eq!(m.firing, Firing::Pulsed);
             assert!((10e-3..=1.0).contains(&m.max_thrust_n) && m.min_on_time_s >= 0.01);
@@ -204,7 +206,7 @@ mod tests {
         let t = Thruster {
             position_body_m: Vector3::new(0.0, 0.5, 0.0),
             direction_body: Vector3::x(),
-            model: Preset::Feep.model(),
+            model: ThrusterPreset::Feep.model(),
         };
         assert_eq!(t.arm(&Vector3::zeros()), Vector3::new(0.0, 0.0, -0.5));
         assert_eq!(t.arm(&Vector3::new(0.0, 0.5, 0.0)), Vector3::zeros());

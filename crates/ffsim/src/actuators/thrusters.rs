@@ -26,8 +26,9 @@
 //!    `f̄_seg = c + (f_a − c)(τ/h)(1 − e^{−h/τ})`, h = b − a, with the lag's
 //!    state carried exactly to b (the impulse is exact; the shape inside a
 //!    segment is its mean); then the static scale-factor error (1 + εᵢ),
-//!    and, while open, white noise (one normal deviate per segment, σᵢ),
-//!    clipped at zero. The truth applies `F = Σ fᵢ dᵢ'` and
+//!    and, while open, white noise at the period (one normal deviate of σᵢ
+//!    per thruster per period, held while it is open, so that a thruster's
+//!    noise does not depend on the others' edges), clipped at zero. The truth applies `F = Σ fᵢ dᵢ'` and
 //!    `τ = Σ fᵢ (rᵢ − r_cm) × dᵢ'` with dᵢ' the misaligned directions about
 //!    the true centre of mass, and `ṁ = −Σ fᵢ / (Ispᵢ g₀)`.
 //!
@@ -121,8 +122,6 @@ pub enum ThrusterSetupError {
     Unpaired(usize),
     #[error("the allocation: {0}")]
     Allocation(#[from] AllocationError),
-    #[error("{inputs} command inputs for a {mode} set that takes {expected}")]
-    InputWidth { inputs: usize, mode: &'static str, expected: usize },
 }
 
 /// How the commands reach the thrusters.
@@ -144,6 +143,8 @@ pub struct Thrusters {
     scales: Vec<f64>,
     flows: Vec<f64>,
     noise: SeededRng,
+    /// This period's noise deviate per thruster, N.
+    noise_now: Vec<f64>,
     /// Each thruster's lagged level now, N, and whether it fired last period.
     lagged: Vec<f64>,
     fired: Vec<bool>,
@@ -178,6 +179,7 @@ impl Thrusters {
         let mut thrusters = Self {
             flows: set.thrusters.iter().map(Thruster::flow_per_newton).collect(),
             noise: SeededRng::stream(set.seed, 1),
+            noise_now: vec![0.0; n],
             mapping,
             directions,
             arms: vec![Vector3::zeros(); n],
@@ -225,23 +227,14 @@ impl Thrusters {
     /// the inverse of the allocation's scale (infinite for a direction the
     /// set cannot produce).
     pub fn overdrive(&mut self, inputs: &[f64]) -> f64 {
-        let duty = self.set.duty_cycle;
         match &mut self.mapping {
-            Mapping::Pairs(pairs) => pairs
-                .iter()
-                .zip(inputs)
-                .map(|(p, u)| {
-                    let t = if *u > 0.0 { p.plus } else { p.minus };
-                    u.abs() / (duty * self.set.thrusters[t].model.max_thrust_n)
-                })
-                .fold(0.0, f64::max),
-            Mapping::Allocation(allocator) => {
-                let w = Vector6::from_iterator(inputs.iter().copied());
-                match allocator.allocate(&w, &mut self.mean) {
-                    Ok(a) if a.scale > 0.0 => 1.0 / a.scale,
-                    _ => f64::INFINITY,
-                }
+            Mapping::Pairs(pairs) => {
+                pairs.iter().zip(inputs).map(|(p, u)| u.abs() / bound(&self.set, p.firing(*u))).fold(0.0, f64::max)
             }
+            Mapping::Allocation(allocator) => match allocator.allocate(&wrench(inputs), &mut self.mean) {
+                Ok(a) if a.scale > 0.0 => 1.0 / a.scale,
+                _ => f64::INFINITY,
+            },
         }
     }
 
@@ -253,41 +246,30 @@ impl Thrusters {
     /// Step 1 and 2: the mean thrusts; whether the command was scaled down.
     fn mean_thrusts(&mut self, inputs: &[f64]) -> bool {
         self.mean.iter_mut().for_each(|m| *m = 0.0);
-        let duty = self.set.duty_cycle;
         match &mut self.mapping {
             Mapping::Pairs(pairs) => {
                 for (p, u) in pairs.iter().zip(inputs) {
                     if u.is_finite() {
-                        if *u > 0.0 {
-                            self.mean[p.plus] = *u;
-                        } else {
-                            self.mean[p.minus] = -*u;
-                        }
+                        self.mean[p.firing(*u)] = u.abs();
                     }
                 }
-                let mut s = 1.0f64;
-                for (m, t) in self.mean.iter().zip(&self.set.thrusters) {
-                    let bound = duty * t.model.max_thrust_n;
-                    if *m > bound {
-                        s = s.min(bound / m);
-                    }
-                }
+                let s = (0..self.mean.len())
+                    .filter(|&i| self.mean[i] > 0.0)
+                    .map(|i| bound(&self.set, i) / self.mean[i])
+                    .fold(1.0f64, f64::min);
                 if s < 1.0 {
                     self.mean.iter_mut().for_each(|m| *m *= s);
                 }
                 s < 1.0
             }
-            Mapping::Allocation(allocator) => {
-                let w = Vector6::from_iterator(inputs.iter().map(|u| if u.is_finite() { *u } else { 0.0 }));
-                match allocator.allocate(&w, &mut self.mean) {
-                    Ok(a) => a.scale < 1.0,
-                    Err(_) => {
-                        // Never expected for finite inputs; nothing fires.
-                        self.mean.iter_mut().for_each(|m| *m = 0.0);
-                        true
-                    }
+            Mapping::Allocation(allocator) => match allocator.allocate(&wrench(inputs), &mut self.mean) {
+                Ok(a) => a.scale < 1.0,
+                Err(_) => {
+                    // Not expected for finite inputs; nothing fires.
+                    self.mean.iter_mut().for_each(|m| *m = 0.0);
+                    true
                 }
-            }
+            },
         }
     }
 
@@ -296,7 +278,6 @@ impl Thrusters {
         let window = Window { period_s, duty_cycle: self.set.duty_cycle, schmitt_trigger: self.set.schmitt_trigger };
         for i in 0..self.mean.len() {
             self.pulses[i] = modulate(self.mean[i], &self.set.thrusters[i].model, &window, self.fired[i]);
-            self.fired[i] = self.pulses[i].on_s > 0.0;
         }
         let merge = MERGE_FRACTION * period_s;
         self.bounds.clear();
@@ -310,12 +291,54 @@ impl Thrusters {
         self.bounds.sort_by(f64::total_cmp);
         self.bounds.dedup_by(|b, a| *b - *a <= merge);
         // A closing merged with a bound closes there exactly.
-        for p in &mut self.pulses {
+        for (p, fired) in self.pulses.iter_mut().zip(&mut self.fired) {
             if p.on_s > 0.0 {
                 let at = self.bounds.partition_point(|b| *b < p.on_s - merge);
                 p.on_s = self.bounds[at.min(self.bounds.len() - 1)];
+                if p.on_s == 0.0 {
+                    *p = Pulse::OFF;
+                }
             }
+            *fired = p.on_s > 0.0;
         }
+    }
+}
+
+/// Thruster i's largest mean thrust over a period, δ f_max, N.
+fn bound(set: &ThrusterSet, i: usize) -> f64 {
+    set.duty_cycle * set.thrusters[i].model.max_thrust_n
+}
+
+/// The body wrench [F; τ] of an allocated command: its first six inputs,
+/// a missing or non-finite one taken as 0.
+fn wrench(inputs: &[f64]) -> Vector6<f64> {
+    Vector6::from_fn(|i, _| inputs.get(i).copied().filter(|u| u.is_finite()).unwrap_or(0.0))
+}
+
+impl Thrusters {
+    /// Step 4 over [a, b) from the tick `tick_s`: each thruster's delivered
+    /// thrust (pushed onto `out`), the segment's wrench and mass rate.
+    fn fly(&mut self, a: f64, b: f64, tick_s: f64, out: &mut Schedule) -> Segment {
+        let mut segment = Segment {
+            start_s: tick_s + a,
+            force_body: Vector3::zeros(),
+            torque_body: Vector3::zeros(),
+            mass_rate_kg_s: 0.0,
+        };
+        for i in 0..self.set.thrusters.len() {
+            let open = self.pulses[i].on_s > a;
+            let c = if open { self.pulses[i].level_n } else { 0.0 };
+            let (mean, end) = lag(self.lagged[i], c, self.set.thrusters[i].model.time_constant_s, b - a);
+            self.lagged[i] = end;
+            let noise = if open { self.noise_now[i] } else { 0.0 };
+            let f = (self.scales[i] * mean + noise).max(0.0);
+            segment.force_body += self.directions[i] * f;
+            segment.torque_body += self.arms[i] * f;
+            segment.mass_rate_kg_s -= f * self.flows[i];
+            out.thrusts.push(f);
+            out.open.push(open);
+        }
+        segment
     }
 }
 
@@ -375,27 +398,13 @@ impl Actuators for Thrusters {
         self.modulate_all(period_s);
         out.clear(n);
         out.commanded_propellant_kg = self.pulses.iter().zip(&self.flows).map(|(p, k)| p.impulse() * k).sum();
+        // Step 4: one noise deviate per thruster per period (white at the
+        // period), held while it is open.
+        for (noise, t) in self.noise_now.iter_mut().zip(&self.set.thrusters) {
+            *noise = t.model.noise_n * self.noise.normal();
+        }
         for s in 0..self.bounds.len() - 1 {
-            let (a, b) = (self.bounds[s], self.bounds[s + 1]);
-            let mut segment = Segment {
-                start_s: command.time_s + a,
-                force_body: Vector3::zeros(),
-                torque_body: Vector3::zeros(),
-                mass_rate_kg_s: 0.0,
-            };
-            for i in 0..n {
-                let open = self.pulses[i].on_s > a;
-                let c = if open { self.pulses[i].level_n } else { 0.0 };
-                let (mean, end) = lag(self.lagged[i], c, self.set.thrusters[i].model.time_constant_s, b - a);
-                self.lagged[i] = end;
-                let noise = if open { self.set.thrusters[i].model.noise_n * self.noise.normal() } else { 0.0 };
-                let f = (self.scales[i] * mean + noise).max(0.0);
-                segment.force_body += self.directions[i] * f;
-                segment.torque_body += self.arms[i] * f;
-                segment.mass_rate_kg_s -= f * self.flows[i];
-                out.thrusts.push(f);
-                out.open.push(open);
-            }
+            let segment = self.fly(self.bounds[s], self.bounds[s + 1], command.time_s, out);
             out.segments.push(segment);
         }
     }

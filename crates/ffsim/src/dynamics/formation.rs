@@ -62,7 +62,7 @@ pub struct SpacecraftTruth {
     pub angular_velocity_body: Vector3<f64>,
     /// kg.
     pub mass_kg: f64,
-    /// Propellant spent since the epoch, kg (`mass_kg` includes it).
+    /// Propellant spent since the epoch, kg (`mass_kg` is net of it).
     pub propellant_kg: f64,
 }
 
@@ -234,6 +234,16 @@ impl OdeSystem for FormationDynamics {
         let chief_control = self.control_acceleration(&SpacecraftTruth::read(y, 0), 0);
         for index in 0..self.bodies.len() {
             let own = SpacecraftTruth::read(y, index);
+            if own.mass_kg.is_nan() || own.mass_kg <= 0.0 {
+                return Err(DerivativeError {
+                    model: "propellant".to_string(),
+                    t,
+                    detail: format!(
+                        "{}'s mass is {:e} kg after {:e} kg of propellant: it has spent more than it had (no tank limit is modelled)",
+                        self.bodies[index].name, own.mass_kg, own.propellant_kg
+                    ),
+                });
+            }
             let state = if index == 0 { chief_state } else { self.spacecraft_state(t, y, index) };
             let mut acceleration = Vector3::zeros();
             let mut mass_rate = self.mass_rates[index];
@@ -345,5 +355,15 @@ mod tests {
             - Vector3::new(free[VEL], free[VEL + 1], free[VEL + 2]);
         assert!((chief_dv - Vector3::new(0.0, 0.0, 2e-3)).norm() < 1e-15);
         assert!((dv(&pushed) - dv(&free) + Vector3::new(0.0, 0.0, 2e-3)).norm() < 1e-15);
+        // A deputy that spent more than its mass: an error naming the
+        // propellant, not an infinite acceleration.
+        SpacecraftTruth { mass_kg: -1e-3, propellant_kg: 100.001, ..deputy }.write(&mut y, 1);
+        let e = dynamics.derivative(0.0, &y, &mut pushed).unwrap_err();
+        assert_eq!(e.model, "propellant");
+        assert!(
+            e.detail.contains("deputy's mass is -1.0") && e.detail.contains("spent more than it had"),
+            "{}",
+            e.detail
+        );
     }
 }

@@ -324,7 +324,7 @@ impl FlightSoftware {
     }
 
     /// Count `kg` of propellant spent by the firing it commanded: its mass
-    /// model decreases by it (from the next tick's design on). Its own
+    /// model decreases by it (from the next gain update on). Its own
     /// estimate: the nominal thrusts and on-times, not what the hardware
     /// delivered. A mass that would not stay positive is kept as it was.
     pub fn spend_propellant(&mut self, kg: f64) {

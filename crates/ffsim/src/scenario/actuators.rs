@@ -8,7 +8,7 @@ use super::schema::{ActuatorKind, ActuatorsSection, ControlModeName, LayoutName,
 use super::ScenarioError;
 use crate::actuators::allocation::missing_direction;
 use crate::actuators::layout::{corners8, opposed_pairs, pair_actuation, pairs12, wrench_matrix, LayoutKind};
-use crate::actuators::thruster::{Firing, Preset, Thruster, ThrusterModel};
+use crate::actuators::thruster::{Firing, Thruster, ThrusterModel, ThrusterPreset};
 use crate::actuators::thrusters::{ControlMode, Tank, ThrusterSet};
 use crate::gnc::model::ActuationModel;
 use nalgebra::Vector3;
@@ -19,8 +19,11 @@ pub const MAX_THRUSTERS: usize = 64;
 pub const MAX_MISALIGNMENT_DEG: f64 = 10.0;
 /// The largest scale-factor error accepted (1σ).
 pub const MAX_SCALE_ERROR: f64 = 0.5;
-/// The farthest centre of mass from the layout origin accepted, m.
+/// The farthest centre of mass, tank or thruster from the layout origin
+/// accepted, m.
 pub const MAX_CENTRE_OF_MASS_M: f64 = 100.0;
+/// The shortest firing window (duty cycle × control period) accepted, s.
+pub const MIN_WINDOW_S: f64 = 1e-6;
 
 /// A deputy's actuators.
 #[derive(Debug, Clone, PartialEq)]
@@ -85,7 +88,7 @@ pub(super) fn actuators(
     let preset_name = a.preset.as_deref().ok_or_else(|| {
         c.error(&k("preset"), "missing: kind = \"thrusters\" needs a preset (feep, hall, cold_gas, hydrazine)")
     })?;
-    let preset = Preset::from_name(preset_name).ok_or_else(|| {
+    let preset = ThrusterPreset::from_name(preset_name).ok_or_else(|| {
         c.error(
             &k("preset"),
             format!("unknown preset {preset_name:?}; expected one of feep, hall, cold_gas, hydrazine"),
@@ -96,6 +99,14 @@ pub(super) fn actuators(
         return Err(c.error(&k("duty_cycle"), format!("got {duty_cycle}, expected a fraction in (0, 1]")));
     }
     let window_s = duty_cycle * period_s;
+    if window_s < MIN_WINDOW_S {
+        return Err(c.error(
+            &k("duty_cycle"),
+            format!(
+                "a firing window duty_cycle × control_period_s of {window_s:e} s, expected at least {MIN_WINDOW_S:e} s"
+            ),
+        ));
+    }
     let base = model(c, &format!("{key}.actuators"), preset.model(), &a.values(), window_s)?;
     let layout = match a.layout {
         LayoutName::Pairs12 => LayoutKind::Pairs12,
@@ -129,13 +140,14 @@ pub(super) fn actuators(
             let mut out = Vec::with_capacity(a.thrusters.len());
             for (i, t) in a.thrusters.iter().enumerate() {
                 let tk = format!("{key}.actuators.thruster[{i}]");
-                let direction = c.vector(&format!("{tk}.direction_body"), &t.direction_body)?;
-                if direction.norm() == 0.0 {
-                    return Err(c.error(&format!("{tk}.direction_body"), "got a zero vector, expected a direction"));
-                }
                 out.push(Thruster {
-                    position_body_m: c.vector(&format!("{tk}.position_body_m"), &t.position_body_m)?,
-                    direction_body: direction.normalize(),
+                    position_body_m: centre_of_mass(
+                        c,
+                        &format!("{tk}.position_body_m"),
+                        Some(&t.position_body_m),
+                        &Vector3::zeros(),
+                    )?,
+                    direction_body: direction(c, &format!("{tk}.direction_body"), &t.direction_body)?,
                     model: model(c, &tk, base, &t.values(), window_s)?,
                 });
             }
@@ -196,8 +208,7 @@ pub(super) fn actuators(
 
 /// With `kind = "ideal"`, no thruster key.
 fn refuse_thruster_keys(c: &Checker, key: &str, a: &ActuatorsSection) -> Result<(), ScenarioError> {
-    let v = a.values();
-    let given = [
+    let set_keys = [
         ("preset", a.preset.is_some()),
         ("duty_cycle", a.duty_cycle.is_some()),
         ("seed", a.seed.is_some()),
@@ -207,19 +218,10 @@ fn refuse_thruster_keys(c: &Checker, key: &str, a: &ActuatorsSection) -> Result<
         ("schmitt_trigger", a.schmitt_trigger),
         ("layout", a.layout != LayoutName::default()),
         ("control", a.control != ControlModeName::default()),
-        ("pulsed", v.pulsed.is_some()),
-        ("max_thrust_n", v.max_thrust_n.is_some()),
-        ("min_thrust_n", v.min_thrust_n.is_some()),
-        ("isp_s", v.isp_s.is_some()),
-        ("time_constant_s", v.time_constant_s.is_some()),
-        ("noise_n", v.noise_n.is_some()),
-        ("resolution_n", v.resolution_n.is_some()),
-        ("min_on_time_s", v.min_on_time_s.is_some()),
-        ("misalignment_deg", v.misalignment_deg.is_some()),
-        ("scale_error", v.scale_error.is_some()),
     ];
-    match given.iter().find(|(_, g)| *g) {
-        Some((field, _)) => {
+    let given = set_keys.into_iter().find_map(|(name, given)| given.then_some(name)).or(a.values().first_given());
+    match given {
+        Some(field) => {
             Err(c.error(&format!("{key}.actuators.{field}"), "applies only to kind = \"thrusters\", not to \"ideal\""))
         }
         None => Ok(()),
@@ -288,7 +290,20 @@ fn model(
     })
 }
 
-/// A centre of mass at `key`, `default` if not given.
+/// A unit direction from the three numbers at `key` (any non-zero finite
+/// size: scaled by its largest component first, so neither 1e200 nor
+/// 1e-200 overflows).
+fn direction(c: &Checker, key: &str, value: &[f64]) -> Result<Vector3<f64>, ScenarioError> {
+    let v = c.vector(key, value)?;
+    let largest = v.amax();
+    if largest == 0.0 {
+        return Err(c.error(key, "got a zero vector, expected a direction"));
+    }
+    Ok((v / largest).normalize())
+}
+
+/// A point at `key` within [`MAX_CENTRE_OF_MASS_M`] of the layout origin
+/// (a centre of mass, a tank, a thruster), `default` if not given.
 fn centre_of_mass(
     c: &Checker,
     key: &str,
@@ -297,7 +312,7 @@ fn centre_of_mass(
 ) -> Result<Vector3<f64>, ScenarioError> {
     let Some(v) = value else { return Ok(*default) };
     let com = c.vector(key, v)?;
-    if com.norm() > MAX_CENTRE_OF_MASS_M {
+    if com.amax() > MAX_CENTRE_OF_MASS_M || com.norm() > MAX_CENTRE_OF_MASS_M {
         return Err(c.error(
             key,
             format!("{:.3} m from the layout origin, expected at most {MAX_CENTRE_OF_MASS_M} m", com.norm()),

@@ -242,8 +242,8 @@ pub struct ActuatorsSection {
     /// `ideal` (default) or `thrusters`.
     #[serde(default)]
     pub kind: ActuatorKind,
-    /// `feep`, `hall`, `cold_gas`, `hydrazine` (thrusters: required unless
-    /// every thruster's values are given).
+    /// `feep`, `hall`, `cold_gas`, `hydrazine` (required with thrusters:
+    /// the values every key below overrides).
     pub preset: Option<String>,
     /// `pairs12` (default), `corners8` or `custom`.
     #[serde(default)]
@@ -319,6 +319,26 @@ pub struct ThrusterSection {
     pub min_on_time_s: Option<f64>,
     pub misalignment_deg: Option<f64>,
     pub scale_error: Option<f64>,
+}
+
+impl ThrusterValues {
+    /// The name of the first key given, if any.
+    pub fn first_given(&self) -> Option<&'static str> {
+        [
+            ("pulsed", self.pulsed.is_some()),
+            ("max_thrust_n", self.max_thrust_n.is_some()),
+            ("min_thrust_n", self.min_thrust_n.is_some()),
+            ("isp_s", self.isp_s.is_some()),
+            ("time_constant_s", self.time_constant_s.is_some()),
+            ("noise_n", self.noise_n.is_some()),
+            ("resolution_n", self.resolution_n.is_some()),
+            ("min_on_time_s", self.min_on_time_s.is_some()),
+            ("misalignment_deg", self.misalignment_deg.is_some()),
+            ("scale_error", self.scale_error.is_some()),
+        ]
+        .into_iter()
+        .find_map(|(name, given)| given.then_some(name))
+    }
 }
 
 macro_rules! thruster_values {

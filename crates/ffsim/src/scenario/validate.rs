@@ -130,6 +130,12 @@ pub fn validate(file: ScenarioFile, source: &str) -> Result<Scenario, ScenarioEr
             control_period_s,
             spacecraft.mass_kg,
         )?;
+        if raw.control.is_none() && setup.actuators.thrusters().is_some() {
+            return Err(c.error(
+                &key("actuators"),
+                "thrusters on a deputy without [deputy.control]: nothing would fire them (an uncontrolled deputy flies free)",
+            ));
+        }
         let control = match &raw.control {
             Some(control) => Some(super::control::deputy_control(
                 &c,

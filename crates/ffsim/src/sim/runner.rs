@@ -180,10 +180,18 @@ impl Simulation {
                 sensors: Box::new(IdealSensors),
                 actuators: match &deputy.actuators {
                     DeputyActuators::Ideal => Box::new(IdealActuators::new(deputy.actuation.clone())),
-                    DeputyActuators::Thrusters(set) => Box::new(
-                        Thrusters::new(set.clone())
-                            .map_err(|source| SimError::Actuators { deputy: deputy.name.clone(), source })?,
-                    ),
+                    DeputyActuators::Thrusters(set) => {
+                        let thrusters = Thrusters::new(set.clone())
+                            .map_err(|source| SimError::Actuators { deputy: deputy.name.clone(), source })?;
+                        if thrusters.inputs() != config.actuation.inputs() {
+                            return Err(SimError::InputWidth {
+                                deputy: deputy.name.clone(),
+                                flight_software: config.actuation.inputs(),
+                                hardware: thrusters.inputs(),
+                            });
+                        }
+                        Box::new(thrusters)
+                    }
                 },
                 metrics: ControlMetrics::new(control.metrics, &config.guidance, &config.constants),
                 fail_on_gain_failure: control.fail_on_gain_failure,
@@ -307,22 +315,28 @@ impl Simulation {
         self.dynamics.set_mass_rate(d.index, s.mass_rate_kg_s);
     }
 
-    /// Switch every deputy whose next segment starts now (to the last of
-    /// those starting by now).
+    /// Switch every deputy whose next segment starts now.
     fn apply_edges(&mut self) {
         for k in 0..self.deputies.len() {
-            let mut next = self.deputies[k].segment + 1;
-            let mut reached = None;
-            while let Some(s) = self.deputies[k].schedule.segments.get(next) {
-                if !(s.start_s <= self.t || super::timeline::same(s.start_s, self.t)) {
-                    break;
-                }
-                reached = Some(next);
-                next += 1;
+            self.catch_up(k);
+        }
+    }
+
+    /// Switch deputy `k` to the last of its segments starting by now (a
+    /// segment starting within the timeline's coincidence of now has no
+    /// edge of its own: it is applied at once).
+    pub(super) fn catch_up(&mut self, k: usize) {
+        let mut next = self.deputies[k].segment + 1;
+        let mut reached = None;
+        while let Some(s) = self.deputies[k].schedule.segments.get(next) {
+            if !(s.start_s <= self.t || super::timeline::same(s.start_s, self.t)) {
+                break;
             }
-            if let Some(segment) = reached {
-                self.apply_segment(k, segment);
-            }
+            reached = Some(next);
+            next += 1;
+        }
+        if let Some(segment) = reached {
+            self.apply_segment(k, segment);
         }
     }
 
@@ -357,6 +371,7 @@ impl Simulation {
                 self.timeline.add_edge(s.start_s, t);
             }
             self.apply_segment(k, 0);
+            self.catch_up(k);
         }
         Ok(())
     }

@@ -277,3 +277,24 @@ fn a_force_models_switching_time_is_landed_on() {
     let first_after = seen.iter().position(|t| *t > 12.345).unwrap();
     assert!(seen[..first_after].iter().all(|t| *t <= 12.345), "{:?}", &seen[..first_after.min(20)]);
 }
+
+/// A segment that starts within the timeline's coincidence of the tick
+/// (a valve closing a few ulps after it, late in a long run) has no edge of
+/// its own: the tick applies it at once instead of holding the first one.
+#[test]
+fn a_segment_starting_at_the_tick_is_applied_at_once() {
+    let s = crate::scenario::presets::Preset::FormationKeepingColdGas.file().unwrap();
+    let s = crate::scenario::validate(s, "cold gas").unwrap();
+    let mut sim = Simulation::new(&s).unwrap();
+    sim.tick().unwrap();
+    let d = &mut sim.deputies[0];
+    let first = d.schedule.segments[0];
+    let mut closing = first;
+    closing.start_s = first.start_s + 1e-300;
+    closing.force_body = Vector3::new(0.0, 0.0, 1e-3);
+    d.schedule.segments.insert(1, closing);
+    d.segment = 0;
+    sim.catch_up(0);
+    assert!(sim.deputies[0].segment >= 1);
+    assert_eq!(sim.deputies[0].force, sim.deputies[0].schedule.segments[sim.deputies[0].segment].force_body);
+}

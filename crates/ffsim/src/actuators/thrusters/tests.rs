@@ -2,14 +2,14 @@
 //! analytic value, the saturation policy, the allocation and the seeds.
 
 use super::super::layout::{corners8, pairs12, LayoutKind};
-use super::super::thruster::{Preset, ThrusterModel};
+use super::super::thruster::{ThrusterModel, ThrusterPreset};
 use super::*;
 use nalgebra::DVector;
 
 const PERIOD: f64 = 1.0;
 
 /// A model with every imperfection off.
-fn clean(preset: Preset) -> ThrusterModel {
+fn clean(preset: ThrusterPreset) -> ThrusterModel {
     let mut m = preset.model();
     (m.time_constant_s, m.noise_n, m.resolution_n, m.min_on_time_s, m.min_thrust_n) = (0.0, 0.0, 0.0, 0.0, 0.0);
     m
@@ -54,7 +54,7 @@ const PAIRS: [f64; 6] = [30e-6, -20e-6, 5e-6, -45e-6, 0.0, 70e-6];
 /// commanded impulse |u| P exactly, with no lag or quantisation.
 #[test]
 fn a_pair_command_delivers_its_impulse_exactly() {
-    let mut t = Thrusters::new(set(clean(Preset::Feep), ControlMode::Coupled, 1.0)).unwrap();
+    let mut t = Thrusters::new(set(clean(ThrusterPreset::Feep), ControlMode::Coupled, 1.0)).unwrap();
     let mut s = Schedule::default();
     t.schedule(&command(&PAIRS), PERIOD, &mut s);
     assert_eq!(s.segments.len(), 1);
@@ -84,7 +84,7 @@ fn a_pair_command_delivers_its_impulse_exactly() {
 #[test]
 fn the_duty_cycle_keeps_the_impulse_within_a_window() {
     for duty in [0.25, 0.5, 0.8] {
-        let mut t = Thrusters::new(set(clean(Preset::Feep), ControlMode::Coupled, duty)).unwrap();
+        let mut t = Thrusters::new(set(clean(ThrusterPreset::Feep), ControlMode::Coupled, duty)).unwrap();
         let mut s = Schedule::default();
         let inputs: Vec<f64> = PAIRS.iter().map(|u| u * 0.2).collect(); // within δ f_max
         t.schedule(&command(&inputs), PERIOD, &mut s);
@@ -102,7 +102,7 @@ fn the_duty_cycle_keeps_the_impulse_within_a_window() {
 /// the next period.
 #[test]
 fn the_lag_loses_its_analytic_impulse() {
-    let mut m = clean(Preset::Feep);
+    let mut m = clean(ThrusterPreset::Feep);
     m.time_constant_s = 0.2;
     let mut t = Thrusters::new(set(m, ControlMode::Coupled, 1.0)).unwrap();
     let mut s = Schedule::default();
@@ -122,7 +122,7 @@ fn the_lag_loses_its_analytic_impulse() {
 /// below the minimum impulse bit, the nearer of 0 and the bit.
 #[test]
 fn pulses_deliver_the_impulse_up_to_the_minimum_impulse_bit() {
-    let mut m = Preset::Hydrazine.model(); // 1 N, 20 ms
+    let mut m = ThrusterPreset::Hydrazine.model(); // 1 N, 20 ms
     m.noise_n = 0.0;
     let mut t = Thrusters::new(set(m, ControlMode::Coupled, 1.0)).unwrap();
     let mut s = Schedule::default();
@@ -145,7 +145,7 @@ fn pulses_deliver_the_impulse_up_to_the_minimum_impulse_bit() {
 /// direction, the largest thrust is at its bound.
 #[test]
 fn saturation_preserves_the_direction() {
-    let mut t = Thrusters::new(set(clean(Preset::Feep), ControlMode::Coupled, 1.0)).unwrap();
+    let mut t = Thrusters::new(set(clean(ThrusterPreset::Feep), ControlMode::Coupled, 1.0)).unwrap();
     let mut s = Schedule::default();
     let inputs: Vec<f64> = PAIRS.iter().map(|u| u * 5.0).collect(); // 350 µN on one pair
     t.schedule(&command(&inputs), PERIOD, &mut s);
@@ -159,7 +159,7 @@ fn saturation_preserves_the_direction() {
 /// within bounds; one beyond authority keeps its direction.
 #[test]
 fn the_allocation_produces_the_wrench() {
-    let mut t = Thrusters::new(set(clean(Preset::Feep), ControlMode::Allocated, 1.0)).unwrap();
+    let mut t = Thrusters::new(set(clean(ThrusterPreset::Feep), ControlMode::Allocated, 1.0)).unwrap();
     let mut s = Schedule::default();
     let wrench = [10e-6, -5e-6, 8e-6, 1e-6, -2e-6, 0.5e-6];
     t.schedule(&command(&wrench), PERIOD, &mut s);
@@ -185,7 +185,7 @@ fn the_allocation_produces_the_wrench() {
 /// Same seed, same hardware and noise; another seed, others.
 #[test]
 fn the_seed_fixes_the_dispersions_and_the_noise() {
-    let mut m = Preset::Feep.model();
+    let mut m = ThrusterPreset::Feep.model();
     (m.misalignment_deg, m.scale_error) = (0.5, 0.02);
     let run = |seed: u64| {
         let mut config = set(m, ControlMode::Coupled, 1.0);
@@ -230,7 +230,8 @@ fn the_lag_mean_is_exact() {
 
 #[test]
 fn coupled_needs_pairs() {
-    let config = ThrusterSet { control: ControlMode::Coupled, ..set(clean(Preset::Feep), ControlMode::Allocated, 1.0) };
+    let config =
+        ThrusterSet { control: ControlMode::Coupled, ..set(clean(ThrusterPreset::Feep), ControlMode::Allocated, 1.0) };
     assert!(matches!(Thrusters::new(config), Err(ThrusterSetupError::Unpaired(0))));
 }
 
@@ -238,7 +239,7 @@ fn coupled_needs_pairs() {
 /// spent: (m₀ r₀ − Δm r_tank)/(m₀ − Δm).
 #[test]
 fn the_arms_follow_a_moving_centre_of_mass() {
-    let mut config = set(clean(Preset::Feep), ControlMode::Coupled, 1.0);
+    let mut config = set(clean(ThrusterPreset::Feep), ControlMode::Coupled, 1.0);
     config.centre_of_mass_body_m = Vector3::new(0.01, 0.0, 0.0);
     config.tank = Some(Tank { position_body_m: Vector3::new(0.0, 0.0, -0.3), epoch_mass_kg: 100.0 });
     let mut t = Thrusters::new(config).unwrap();
