@@ -614,3 +614,57 @@ fn the_flight_software_counts_its_own_propellant() {
     assert!(believed > 0.0 && believed != spent);
     near("the flight software's propellant", believed, spent, 1e-3);
 }
+
+/// The gravity-gradient torque (issue #12's first model) on the FEEP sample
+/// mission: switched off (the table absent, or `enabled = false`) it
+/// contributes exactly nothing; on, the loop — whose flight software does
+/// not model it — holds position but points at 119″ RMS instead of 1.5″,
+/// 56″ with an attitude integral (the torque turns at twice the orbit rate,
+/// faster than the integral's 600 s): the disturbance issue #12's flight
+/// software must model (`docs/validation.md`).
+#[test]
+fn the_gravity_gradient_torque_on_the_feep_mission() {
+    use ffsim::scenario::schema::ModelSwitch;
+    let short = |f: &mut ScenarioFile| f.duration_s = 1800.0;
+    let rows_of = |edit: &dyn Fn(&mut ScenarioFile)| {
+        let s = common::preset(Preset::FormationKeepingFeep, |f| {
+            short(f);
+            edit(f);
+        });
+        let mut rows = Vec::new();
+        let summary = run(&s, |r| {
+            rows.push(r.clone());
+            Ok(())
+        })
+        .unwrap();
+        (rows, summary.assumptions.truth_torques)
+    };
+    let (plain, none) = rows_of(&|_| {});
+    let (off, none_either) = rows_of(&|f| f.environment.gravity_gradient = Some(ModelSwitch { enabled: Some(false) }));
+    assert_eq!(plain, off);
+    assert!(none.is_empty() && none_either.is_empty());
+    let (on, named) = rows_of(&|f| f.environment.gravity_gradient = Some(ModelSwitch::default()));
+    assert_ne!(plain, on);
+    assert_eq!(named, vec!["gravity gradient".to_string()]);
+    let day = metrics_of(Preset::FormationKeepingFeep, |f| {
+        f.environment.gravity_gradient = Some(ModelSwitch::default());
+    });
+    println!(
+        "FEEP with gravity gradient: {:.3e} m, {:.3} arcsec",
+        day.metrics.position_error_rms_m,
+        day.metrics.attitude_error_rms_rad / ARCSEC
+    );
+    // An attitude integral state takes the unmodelled torque out.
+    let integral = metrics_of(Preset::FormationKeepingFeep, |f| {
+        f.environment.gravity_gradient = Some(ModelSwitch::default());
+        common::control(f, 0).integrals = vec![ffsim::scenario::schema::IntegralKind::Attitude];
+    });
+    println!(
+        "with an attitude integral: {:.3e} m, {:.3} arcsec",
+        integral.metrics.position_error_rms_m,
+        integral.metrics.attitude_error_rms_rad / ARCSEC
+    );
+    near("pointing with the gradient", day.metrics.attitude_error_rms_rad / ARCSEC, 118.6, 0.1);
+    near("pointing with the gradient and an integral", integral.metrics.attitude_error_rms_rad / ARCSEC, 56.0, 0.1);
+    assert!(day.metrics.position_error_rms_m < 1e-3 && integral.metrics.position_error_rms_m < 1e-3);
+}

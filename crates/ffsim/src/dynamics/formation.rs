@@ -124,6 +124,11 @@ impl FormationDynamics {
         self.forces.iter().map(|f| f.name().to_string()).collect()
     }
 
+    /// The torque models' names, in order (for the summary).
+    pub fn torque_names(&self) -> Vec<String> {
+        self.torques.iter().map(|t| t.name().to_string()).collect()
+    }
+
     /// Add a force model (summed with the others from now on).
     pub fn add_force(&mut self, force: Box<dyn ForceModel>) {
         self.forces.push(force);

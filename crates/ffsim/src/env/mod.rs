@@ -9,6 +9,7 @@
 //! uses propellant, its mass flow ([`ForceModel::mass_rate`]).
 
 pub mod gravity;
+pub mod torque;
 
 use crate::astro::rotation::Quaternion;
 use nalgebra::{Matrix3, Vector3};

@@ -47,6 +47,7 @@ impl ScenarioBuilder {
             deputies: Vec::new(),
             control_period_s: None,
             safety: SafetySection::default(),
+            environment: Default::default(),
         })
     }
 

@@ -70,6 +70,15 @@ pub struct Scenario {
     pub control_period_s: f64,
     /// Limits, keep-out and budgets.
     pub safety: Safety,
+    /// The truth's perturbations beyond gravity.
+    pub environment: Environment,
+}
+
+/// The truth's environment models beyond `gravity` (`[environment]`).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Environment {
+    /// The gravity-gradient torque on every spacecraft.
+    pub gravity_gradient: bool,
 }
 
 /// What stops a run, what it must keep clear of, what it may cost

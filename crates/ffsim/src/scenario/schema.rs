@@ -41,6 +41,27 @@ pub struct ScenarioFile {
     /// `[safety]`: limits that stop a run, keep-out, budgets.
     #[serde(default)]
     pub safety: SafetySection,
+    /// `[environment]`: the truth's perturbations beyond `[gravity]`, one
+    /// table per model (each off unless its table is given).
+    #[serde(default)]
+    pub environment: EnvironmentSection,
+}
+
+/// `[environment]`.
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct EnvironmentSection {
+    /// `[environment.gravity_gradient]`: the gravity-gradient torque on
+    /// every spacecraft.
+    pub gravity_gradient: Option<ModelSwitch>,
+}
+
+/// The table of an environment model without settings.
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ModelSwitch {
+    /// On (default, once the table is given) or off.
+    pub enabled: Option<bool>,
 }
 
 impl ScenarioFile {

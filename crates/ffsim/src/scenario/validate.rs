@@ -238,6 +238,9 @@ pub fn validate(file: ScenarioFile, source: &str) -> Result<Scenario, ScenarioEr
         deputies,
         control_period_s,
         safety,
+        environment: super::Environment {
+            gravity_gradient: file.environment.gravity_gradient.as_ref().is_some_and(|m| m.enabled.unwrap_or(true)),
+        },
     })
 }
 

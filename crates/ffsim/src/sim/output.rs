@@ -70,7 +70,12 @@ fn running(scenario: &Scenario) -> RunSummary {
         status: RunStatus::Running,
         error: None,
         stop: None,
-        assumptions: Assumptions { knowledge: String::new(), actuation: String::new(), truth_forces: Vec::new() },
+        assumptions: Assumptions {
+            knowledge: String::new(),
+            actuation: String::new(),
+            truth_forces: Vec::new(),
+            truth_torques: Vec::new(),
+        },
         warnings: Vec::new(),
         epoch_utc: format_utc(&scenario.epoch),
         duration_s: scenario.duration_s,

@@ -66,6 +66,7 @@ pub(super) fn summarise(scenario: &Scenario, sim: &Simulation, outcome: &Outcome
             knowledge: describe(&knowledge, "none (no controlled deputy)"),
             actuation: describe(&actuation, "none (no controlled deputy)"),
             truth_forces: sim.dynamics.force_names(),
+            truth_torques: sim.dynamics.torque_names(),
         },
         warnings,
         epoch_utc: format_utc(&scenario.epoch),

@@ -13,7 +13,8 @@ use crate::astro::hill::HillFrame;
 use crate::astro::rotation::{Dcm, Quaternion};
 use crate::dynamics::formation::{FormationDynamics, SpacecraftBody, SpacecraftTruth, STATE_SIZE};
 use crate::env::gravity::Gravity;
-use crate::env::ForceModel;
+use crate::env::torque::GravityGradient;
+use crate::env::{ForceModel, TorqueModel};
 use crate::scenario::{AttitudeReference, GravityModel, InitialAttitude, Scenario, Spacecraft};
 use nalgebra::Vector3;
 
@@ -52,8 +53,12 @@ pub fn build(scenario: &Scenario) -> Result<(FormationDynamics, Vec<f64>), SimEr
         t.write(&mut y, index);
     }
     let epoch_tt = crate::astro::time::tt_seconds_past_j2000(&scenario.epoch);
+    let mut torques: Vec<Box<dyn TorqueModel>> = Vec::new();
+    if scenario.environment.gravity_gradient {
+        torques.push(Box::new(GravityGradient::new(gravity.mu())));
+    }
     let forces: Vec<Box<dyn ForceModel>> = vec![Box::new(gravity)];
-    Ok((FormationDynamics::new(bodies, forces, Vec::new(), epoch_tt), y))
+    Ok((FormationDynamics::new(bodies, forces, torques, epoch_tt), y))
 }
 
 fn body(name: &str, spacecraft: &Spacecraft) -> Result<SpacecraftBody, SimError> {

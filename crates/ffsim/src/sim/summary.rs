@@ -57,6 +57,8 @@ pub struct Assumptions {
     pub actuation: String,
     /// The truth's force models.
     pub truth_forces: Vec<String>,
+    /// The truth's environment torque models (empty: none).
+    pub truth_torques: Vec<String>,
 }
 
 /// A run-level event.
@@ -244,10 +246,11 @@ impl RunSummary {
         );
         let a = &self.assumptions;
         text.push_str(&format!(
-            "  assumes: knowledge {}, actuation {}, truth forces: {}\n",
+            "  assumes: knowledge {}, actuation {}, truth forces: {}; truth torques: {}\n",
             a.knowledge,
             a.actuation,
-            a.truth_forces.join(", ")
+            a.truth_forces.join(", "),
+            if a.truth_torques.is_empty() { "none".to_string() } else { a.truth_torques.join(", ") }
         ));
         if let Some(error) = &self.error {
             text.push_str(&format!("  error: {error}\n"));
