@@ -7,6 +7,7 @@ pub mod elements;
 pub mod ellipsoid;
 pub mod hill;
 pub mod kepler;
+pub mod moon;
 pub mod propagation;
 mod root;
 pub mod rotation;

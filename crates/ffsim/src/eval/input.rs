@@ -45,6 +45,12 @@ impl Input {
             .ok_or_else(|| format!("\"{key}\": expected an array of 3 finite numbers, got {value}"))
     }
 
+    /// A required string.
+    pub fn string(&self, key: &str) -> Result<&str, String> {
+        let value = self.get(key)?;
+        value.as_str().ok_or_else(|| format!("\"{key}\": expected a string, got {value}"))
+    }
+
     /// A required matrix given as an array of rows (arrays of finite numbers,
     /// all of one length). `[]` is the 0×0 matrix.
     pub fn matrix(&self, key: &str) -> Result<DMatrix<f64>, String> {

@@ -9,7 +9,10 @@
 use super::input::Input;
 use crate::astro::elements::ClassicalElements;
 use crate::astro::kepler;
+use crate::astro::moon::moon_position;
 use crate::astro::propagation::propagate_two_body;
+use crate::astro::sun::sun_position;
+use crate::astro::time::{parse_utc, tt_seconds_past_j2000};
 use nalgebra::{DMatrix, Vector3};
 use riccati::care::{solve_care_with, CareOptions};
 use serde_json::{Map, Value};
@@ -23,8 +26,15 @@ pub fn find(name: &str) -> Option<Model> {
 }
 
 /// Every model by name (later issues add to this table).
-pub const MODELS: &[(&str, Model)] =
-    &[("kepler", kepler), ("coe2rv", coe2rv), ("rv2coe", rv2coe), ("propagate", propagate), ("care", care)];
+pub const MODELS: &[(&str, Model)] = &[
+    ("kepler", kepler),
+    ("coe2rv", coe2rv),
+    ("rv2coe", rv2coe),
+    ("propagate", propagate),
+    ("care", care),
+    ("sun", sun),
+    ("moon", moon),
+];
 
 /// The output keys of one model, each number checked finite as it is added.
 struct Output {
@@ -141,6 +151,24 @@ fn propagate(input: &Input) -> Result<Map<String, Value>, String> {
     let dt = input.number("dt")?;
     let (r, v) = propagate_two_body(mu, &r0, &v0, dt).map_err(|e| e.to_string())?;
     Ok(Output::new("propagate").vector("r", &r)?.vector("v", &v)?.done())
+}
+
+/// TT seconds past J2000 of the input's `epoch_utc` (ISO 8601, UTC).
+fn epoch_tt(input: &Input) -> Result<f64, String> {
+    let epoch = parse_utc(input.string("epoch_utc")?).map_err(|e| format!("\"epoch_utc\": {e}"))?;
+    Ok(tt_seconds_past_j2000(&epoch))
+}
+
+/// `{"epoch_utc"}` → `{"r_gcrf"}`: the analytic geocentric Sun, m
+/// ([`crate::astro::sun`]; geometric, J2000 axes ≈ GCRF).
+fn sun(input: &Input) -> Result<Map<String, Value>, String> {
+    Ok(Output::new("sun").vector("r_gcrf", &sun_position(epoch_tt(input)?))?.done())
+}
+
+/// `{"epoch_utc"}` → `{"r_gcrf"}`: the analytic geocentric Moon, m
+/// ([`crate::astro::moon`]).
+fn moon(input: &Input) -> Result<Map<String, Value>, String> {
+    Ok(Output::new("moon").vector("r_gcrf", &moon_position(epoch_tt(input)?))?.done())
 }
 
 /// The largest state and input counts `care` takes.

@@ -267,3 +267,18 @@ fn care_accepts_an_indefinite_q_with_a_stabilising_solution() {
     );
     assert!(e.contains("R is not symmetric positive definite"), "{e}");
 }
+
+/// `sun` and `moon` answer the analytic ephemerides at a UTC epoch (TT
+/// taken from it), and refuse a bad epoch with the key.
+#[test]
+fn sun_and_moon_answer_their_ephemerides() {
+    let epoch = "2024-03-20T12:00:00";
+    let tt = crate::astro::time::tt_seconds_past_j2000(&crate::astro::time::parse_utc(epoch).unwrap());
+    let sun = vec3(&ok(json!({"model": "sun", "epoch_utc": epoch}))["r_gcrf"]);
+    assert_eq!(nalgebra::Vector3::from(sun), crate::astro::sun::sun_position(tt));
+    let moon = vec3(&ok(json!({"model": "moon", "epoch_utc": epoch}))["r_gcrf"]);
+    assert_eq!(nalgebra::Vector3::from(moon), crate::astro::moon::moon_position(tt));
+    assert!(fails(r#"{"model":"moon","epoch_utc":"2024-13-40"}"#).contains("epoch_utc"));
+    assert!(fails(r#"{"model":"sun","epoch_utc":5}"#).contains("expected a string"));
+    assert!(fails(r#"{"model":"sun"}"#).contains("missing key \"epoch_utc\""));
+}

@@ -79,6 +79,9 @@ pub struct Scenario {
 pub struct Environment {
     /// The gravity-gradient torque on every spacecraft.
     pub gravity_gradient: bool,
+    /// The Sun's and the Moon's third-body pull.
+    pub sun: bool,
+    pub moon: bool,
 }
 
 /// What stops a run, what it must keep clear of, what it may cost

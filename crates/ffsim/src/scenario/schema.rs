@@ -54,6 +54,26 @@ pub struct EnvironmentSection {
     /// `[environment.gravity_gradient]`: the gravity-gradient torque on
     /// every spacecraft.
     pub gravity_gradient: Option<ModelSwitch>,
+    /// `[environment.third_body]`: the Sun's and the Moon's pull.
+    pub third_body: Option<ThirdBodySection>,
+}
+
+/// `[environment.third_body]`.
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ThirdBodySection {
+    /// On (default, once the table is given) or off.
+    pub enabled: Option<bool>,
+    /// Which bodies (default both): `"sun"`, `"moon"`.
+    pub bodies: Option<Vec<BodyName>>,
+}
+
+/// An entry of `third_body.bodies`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BodyName {
+    Sun,
+    Moon,
 }
 
 /// The table of an environment model without settings.

@@ -4,8 +4,8 @@
 
 use super::checker::Checker;
 use super::schema::{
-    AttitudeReferenceKind, AttitudeSection, GravityKind, IntegratorSection, MethodKind, OrbitSection, SafetySection,
-    ScenarioFile, SpacecraftSection,
+    AttitudeReferenceKind, AttitudeSection, BodyName, EnvironmentSection, GravityKind, IntegratorSection, MethodKind,
+    OrbitSection, SafetySection, ScenarioFile, SpacecraftSection,
 };
 use super::{
     AttitudeReference, Chief, Deputy, GravityModel, InitialAttitude, Safety, Scenario, ScenarioError, Spacecraft,
@@ -238,9 +238,33 @@ pub fn validate(file: ScenarioFile, source: &str) -> Result<Scenario, ScenarioEr
         deputies,
         control_period_s,
         safety,
-        environment: super::Environment {
-            gravity_gradient: file.environment.gravity_gradient.as_ref().is_some_and(|m| m.enabled.unwrap_or(true)),
-        },
+        environment: environment(&c, &file.environment)?,
+    })
+}
+
+/// `[environment]`: each model off unless its table is given.
+fn environment(c: &Checker, e: &EnvironmentSection) -> Result<super::Environment, ScenarioError> {
+    let (mut sun, mut moon) = (false, false);
+    if let Some(t) = e.third_body.as_ref().filter(|t| t.enabled.unwrap_or(true)) {
+        let bodies = t.bodies.clone().unwrap_or_else(|| vec![BodyName::Sun, BodyName::Moon]);
+        if bodies.is_empty() {
+            return Err(c.error(
+                "environment.third_body.bodies",
+                "empty: list \"sun\", \"moon\" or both, or set enabled = false",
+            ));
+        }
+        for (i, b) in bodies.iter().enumerate() {
+            let flag = if *b == BodyName::Sun { &mut sun } else { &mut moon };
+            if *flag {
+                return Err(c.error(&format!("environment.third_body.bodies[{i}]"), format!("{b:?} is listed twice")));
+            }
+            *flag = true;
+        }
+    }
+    Ok(super::Environment {
+        gravity_gradient: e.gravity_gradient.as_ref().is_some_and(|m| m.enabled.unwrap_or(true)),
+        sun,
+        moon,
     })
 }
 

@@ -13,6 +13,7 @@ use crate::astro::hill::HillFrame;
 use crate::astro::rotation::{Dcm, Quaternion};
 use crate::dynamics::formation::{FormationDynamics, SpacecraftBody, SpacecraftTruth, STATE_SIZE};
 use crate::env::gravity::Gravity;
+use crate::env::third_body::{Body, ThirdBody};
 use crate::env::torque::GravityGradient;
 use crate::env::{ForceModel, TorqueModel};
 use crate::scenario::{AttitudeReference, GravityModel, InitialAttitude, Scenario, Spacecraft};
@@ -57,7 +58,12 @@ pub fn build(scenario: &Scenario) -> Result<(FormationDynamics, Vec<f64>), SimEr
     if scenario.environment.gravity_gradient {
         torques.push(Box::new(GravityGradient::new(gravity.mu())));
     }
-    let forces: Vec<Box<dyn ForceModel>> = vec![Box::new(gravity)];
+    let mut forces: Vec<Box<dyn ForceModel>> = vec![Box::new(gravity)];
+    for (on, body) in [(scenario.environment.sun, Body::Sun), (scenario.environment.moon, Body::Moon)] {
+        if on {
+            forces.push(Box::new(ThirdBody::new(body)));
+        }
+    }
     Ok((FormationDynamics::new(bodies, forces, torques, epoch_tt), y))
 }
 
