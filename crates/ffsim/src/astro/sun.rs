@@ -15,11 +15,20 @@
 //! sidereal rate of the Earth's perihelion), is added here: without it the
 //! direction drifts by 0.16° over 50 years.
 //!
+//! The series describes the Sun about the Earth–Moon barycentre; the
+//! Earth is 4 700 km from it, toward the Moon, so the geocentric Sun is
+//! the series plus r_Moon/(1 + μ_E/μ_M) (μ_E/μ_M = 81.3005690699, DE421's
+//! EMRAT; up to 6″ of direction), with the Moon of [`super::moon`].
+//!
 //! Checked against JPL DE421 (the geometric geocentric Sun) over 2000–2049:
-//! within 35″ in direction (observed 32″, `docs/validation.md`). For pointing targets; the
-//! environment's precise ephemeris is a later issue.
+//! within 30″ in direction (observed 26.5″; 31.8″ without the barycentre
+//! term), `docs/validation.md`.
 
+use super::moon::moon_position;
 use nalgebra::Vector3;
+
+/// The Earth-to-Moon mass ratio (DE421's EMRAT).
+const EARTH_MOON_MASS_RATIO: f64 = 81.300_569_069_9;
 
 /// Obliquity of the ecliptic at J2000, rad.
 const OBLIQUITY_RAD: f64 = 23.439_291_11 * std::f64::consts::PI / 180.0;
@@ -34,7 +43,8 @@ pub fn sun_position(tt_seconds_past_j2000: f64) -> Vector3<f64> {
     let lambda = perigee + m + 6892.0 * arcsec * m.sin() + 72.0 * arcsec * (2.0 * m).sin();
     let r = (149.619 - 2.499 * m.cos() - 0.021 * (2.0 * m).cos()) * 1e9;
     let (s, c) = lambda.sin_cos();
-    Vector3::new(r * c, r * s * OBLIQUITY_RAD.cos(), r * s * OBLIQUITY_RAD.sin())
+    let from_barycentre = Vector3::new(r * c, r * s * OBLIQUITY_RAD.cos(), r * s * OBLIQUITY_RAD.sin());
+    from_barycentre + moon_position(tt_seconds_past_j2000) / (1.0 + EARTH_MOON_MASS_RATIO)
 }
 
 /// The unit vector from the Earth's centre to the Sun, J2000 axes.
@@ -60,8 +70,8 @@ mod tests {
     }
 
     /// Against DE421 (tools/reference/gen_sun.py), 60 epochs 2000–2049:
-    /// direction within 35″ (observed 32″; Montenbruck & Gill quote about
-    /// 1′ for the series), distance within 0.1 %.
+    /// direction within 30″ (issue #12; observed 26.5″, Montenbruck & Gill
+    /// quote about 1′ for the series), distance within 0.1 %.
     #[test]
     fn matches_de421() {
         let text = include_str!("../../tests/data/sun_directions.json");
@@ -74,6 +84,6 @@ mod tests {
             worst = worst.max(angle);
             assert!((got.norm() / 1e3 - c.distance_km).abs() < 1e-3 * c.distance_km);
         }
-        assert!(worst.to_degrees() * 3600.0 < 35.0, "worst direction error {:.1}″", worst.to_degrees() * 3600.0);
+        assert!(worst.to_degrees() * 3600.0 < 30.0, "worst direction error {:.1}″", worst.to_degrees() * 3600.0);
     }
 }
