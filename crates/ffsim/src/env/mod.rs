@@ -9,6 +9,7 @@
 //! uses propellant, its mass flow ([`ForceModel::mass_rate`]).
 
 pub mod gravity;
+pub mod shadow;
 pub mod third_body;
 pub mod torque;
 

@@ -13,6 +13,7 @@ use crate::astro::moon::moon_position;
 use crate::astro::propagation::propagate_two_body;
 use crate::astro::sun::sun_position;
 use crate::astro::time::{parse_utc, tt_seconds_past_j2000};
+use crate::env::shadow::ShadowModel;
 use nalgebra::{DMatrix, Vector3};
 use riccati::care::{solve_care_with, CareOptions};
 use serde_json::{Map, Value};
@@ -34,6 +35,7 @@ pub const MODELS: &[(&str, Model)] = &[
     ("care", care),
     ("sun", sun),
     ("moon", moon),
+    ("shadow", shadow),
 ];
 
 /// The output keys of one model, each number checked finite as it is added.
@@ -169,6 +171,26 @@ fn sun(input: &Input) -> Result<Map<String, Value>, String> {
 /// ([`crate::astro::moon`]).
 fn moon(input: &Input) -> Result<Map<String, Value>, String> {
     Ok(Output::new("moon").vector("r_gcrf", &moon_position(epoch_tt(input)?))?.done())
+}
+
+/// `{"shadow_model": "conical" | "cylindrical", "r_gcrf", "sun_gcrf",
+/// "earth_radius", "sun_radius"}` → `{"nu"}` ([`crate::env::shadow`]: 1
+/// sunlit, 0 umbra).
+fn shadow(input: &Input) -> Result<Map<String, Value>, String> {
+    let model = match input.string("shadow_model")? {
+        "conical" => ShadowModel::Conical,
+        "cylindrical" => ShadowModel::Cylindrical,
+        other => return Err(format!("\"shadow_model\": got {other:?}, expected \"conical\" or \"cylindrical\"")),
+    };
+    let (r, s) = (input.vector3("r_gcrf")?, input.vector3("sun_gcrf")?);
+    let (re, rs) = (input.number("earth_radius")?, input.number("sun_radius")?);
+    if !(re > 0.0 && rs > 0.0) {
+        return Err("\"earth_radius\", \"sun_radius\": expected radii > 0".to_string());
+    }
+    if r.norm() <= re || (s - r).norm() <= rs {
+        return Err("\"r_gcrf\": the spacecraft must be outside both the Earth and the Sun".to_string());
+    }
+    Ok(Output::new("shadow").number("nu", crate::env::shadow::shadow(model, &r, &s, re, rs))?.done())
 }
 
 /// The largest state and input counts `care` takes.

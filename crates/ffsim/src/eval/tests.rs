@@ -282,3 +282,24 @@ fn sun_and_moon_answer_their_ephemerides() {
     assert!(fails(r#"{"model":"sun","epoch_utc":5}"#).contains("expected a string"));
     assert!(fails(r#"{"model":"sun"}"#).contains("missing key \"epoch_utc\""));
 }
+
+/// `shadow`: sunlit, umbra and penumbra by both models; bad inputs refused.
+#[test]
+fn shadow_answers_both_models() {
+    let (re, rs) = (6.378_136_3e6, 6.957e8);
+    let sun = [1.496e11, 0.0, 0.0];
+    let nu = |model: &str, r: [f64; 3]| {
+        ok(json!({"model": "shadow", "shadow_model": model, "r_gcrf": r, "sun_gcrf": sun, "earth_radius": re, "sun_radius": rs}))["nu"]
+            .as_f64()
+            .unwrap()
+    };
+    assert_eq!(nu("conical", [7e6, 0.0, 0.0]), 1.0);
+    assert_eq!(nu("conical", [-7e6, 0.0, 0.0]), 0.0);
+    assert_eq!(nu("cylindrical", [-7e6, 0.0, 0.0]), 0.0);
+    // At the cylinder's edge the cone's penumbra is partial.
+    let edge = nu("conical", [-7e6, re, 0.0]);
+    assert!(edge > 0.0 && edge < 1.0, "{edge}");
+    assert_eq!(nu("cylindrical", [-7e6, re * 1.0001, 0.0]), 1.0);
+    assert!(fails(r#"{"model":"shadow","shadow_model":"spherical","r_gcrf":[7e6,0,0],"sun_gcrf":[1.5e11,0,0],"earth_radius":6.4e6,"sun_radius":7e8}"#).contains("expected \"conical\""));
+    assert!(fails(r#"{"model":"shadow","shadow_model":"conical","r_gcrf":[1e6,0,0],"sun_gcrf":[1.5e11,0,0],"earth_radius":6.4e6,"sun_radius":7e8}"#).contains("outside both"));
+}
