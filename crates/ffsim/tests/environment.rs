@@ -72,3 +72,75 @@ fn the_truth_carries_the_third_body_acceleration() {
     assert!(expected.norm() > 1e-7);
     assert!((got - expected).norm() < 1e-8 * expected.norm(), "{got} vs {expected}");
 }
+
+/// A box of six 1 m² faces and a 4 m² solar array facing +z, grey.
+fn panels() -> Vec<ffsim::scenario::schema::PanelSection> {
+    use ffsim::scenario::schema::PanelSection;
+    let face = |n: [f64; 3]| PanelSection {
+        area_m2: 1.0,
+        normal_body: n.to_vec(),
+        centroid_body_m: Some(n.iter().map(|x| x * 0.5).collect()),
+        specular: Some(0.2),
+        diffuse: Some(0.3),
+    };
+    let mut out: Vec<PanelSection> =
+        [[1.0, 0.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, 1.0], [0.0, 0.0, -1.0]]
+            .into_iter()
+            .map(face)
+            .collect();
+    out.push(PanelSection {
+        area_m2: 4.0,
+        normal_body: vec![0.0, 0.0, 1.0],
+        centroid_body_m: Some(vec![0.0, 1.5, 0.2]),
+        specular: Some(0.1),
+        diffuse: Some(0.1),
+    });
+    out
+}
+
+/// Radiation pressure on the panels: off (no table, or `enabled = false`)
+/// nothing; on, the run differs and names it (force and torque); a table
+/// without any surface, and bad panels, are refused with their key.
+#[test]
+fn radiation_pressure_acts_on_the_panels() {
+    let with_panels = |f: &mut ScenarioFile| {
+        f.deputies[0].spacecraft.as_mut().unwrap().panels = panels();
+    };
+    let (plain, _) = rows(with_panels);
+    let (off, _) = rows(|f| {
+        with_panels(f);
+        f.environment.srp = Some(ModelSwitch { enabled: Some(false) });
+    });
+    assert_eq!(plain, off);
+    let s = common::preset(Preset::FormationKeeping, |f| {
+        f.duration_s = 600.0;
+        with_panels(f);
+        f.environment.srp = Some(ModelSwitch::default());
+    });
+    let mut on = Vec::new();
+    let summary = run(&s, |r| {
+        on.push(r.clone());
+        Ok(())
+    })
+    .unwrap();
+    assert_ne!(plain, on);
+    assert!(summary.assumptions.truth_forces.iter().any(|f| f.starts_with("solar radiation pressure")));
+    assert_eq!(summary.assumptions.truth_torques, vec!["solar radiation pressure".to_string()]);
+    let refused = |edit: &dyn Fn(&mut ScenarioFile)| {
+        let mut f = common::preset_file(Preset::FormationKeeping, |_| {});
+        edit(&mut f);
+        ffsim::scenario::validate(f, "t").unwrap_err()
+    };
+    let e = refused(&|f| f.environment.srp = Some(ModelSwitch::default()));
+    assert_eq!(e.key, "environment.srp");
+    let e = refused(&|f| {
+        with_panels(f);
+        f.deputies[0].spacecraft.as_mut().unwrap().panels[2].diffuse = Some(0.9);
+    });
+    assert_eq!(e.key, "deputy[0].spacecraft.panel[2].diffuse");
+    let e = refused(&|f| {
+        with_panels(f);
+        f.deputies[0].spacecraft.as_mut().unwrap().panels[6].normal_body = vec![0.0; 3];
+    });
+    assert_eq!(e.key, "deputy[0].spacecraft.panel[6].normal_body");
+}

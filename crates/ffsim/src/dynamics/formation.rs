@@ -180,6 +180,7 @@ impl FormationDynamics {
             (chief.position + own.position, chief.velocity + own.velocity)
         };
         SpacecraftState {
+            spacecraft: index,
             time_s: t,
             tt_seconds_past_j2000: self.epoch_tt_seconds + t,
             position_eci,

@@ -10,6 +10,8 @@
 
 pub mod gravity;
 pub mod shadow;
+pub mod srp;
+pub mod surface;
 pub mod third_body;
 pub mod torque;
 
@@ -20,6 +22,9 @@ use std::fmt::Debug;
 /// What a model may know about one spacecraft at one instant.
 #[derive(Debug, Clone, Copy)]
 pub struct SpacecraftState {
+    /// Which spacecraft of the formation (0 the chief, then the deputies in
+    /// scenario order): for models with per-spacecraft properties (panels).
+    pub spacecraft: usize,
     /// Simulation time, s since the scenario epoch.
     pub time_s: f64,
     /// TT seconds past J2000 at `time_s` (for models tied to the calendar).

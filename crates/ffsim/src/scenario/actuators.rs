@@ -147,7 +147,7 @@ pub(super) fn actuators(
                         Some(&t.position_body_m),
                         &Vector3::zeros(),
                     )?,
-                    direction_body: direction(c, &format!("{tk}.direction_body"), &t.direction_body)?,
+                    direction_body: c.direction(&format!("{tk}.direction_body"), &t.direction_body)?,
                     model: model(c, &tk, base, &t.values(), window_s)?,
                 });
             }
@@ -288,18 +288,6 @@ fn model(
             "a 1-sigma scale-factor error",
         )?,
     })
-}
-
-/// A unit direction from the three numbers at `key` (any non-zero finite
-/// size: scaled by its largest component first, so neither 1e200 nor
-/// 1e-200 overflows).
-fn direction(c: &Checker, key: &str, value: &[f64]) -> Result<Vector3<f64>, ScenarioError> {
-    let v = c.vector(key, value)?;
-    let largest = v.amax();
-    if largest == 0.0 {
-        return Err(c.error(key, "got a zero vector, expected a direction"));
-    }
-    Ok((v / largest).normalize())
 }
 
 /// A point at `key` within [`MAX_CENTRE_OF_MASS_M`] of the layout origin

@@ -146,7 +146,11 @@ impl SpacecraftSection {
     /// Mass (kg) and principal moments (kg·m², body axes the principal axes).
     pub fn new(mass_kg: f64, principal_moments_kg_m2: [f64; 3]) -> Self {
         let [a, b, c] = principal_moments_kg_m2;
-        Self { mass_kg, inertia_kg_m2: vec![vec![a, 0.0, 0.0], vec![0.0, b, 0.0], vec![0.0, 0.0, c]] }
+        Self {
+            mass_kg,
+            inertia_kg_m2: vec![vec![a, 0.0, 0.0], vec![0.0, b, 0.0], vec![0.0, 0.0, c]],
+            panels: Vec::new(),
+        }
     }
 }
 

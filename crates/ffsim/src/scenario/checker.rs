@@ -53,6 +53,18 @@ impl Checker<'_> {
         }
     }
 
+    /// A unit direction from the three numbers at `key` (any non-zero finite
+    /// size: scaled by its largest component first, so neither 1e200 nor
+    /// 1e-200 overflows).
+    pub(super) fn direction(&self, key: &str, value: &[f64]) -> Result<Vector3<f64>, ScenarioError> {
+        let v = self.vector(key, value)?;
+        let largest = v.amax();
+        if largest == 0.0 {
+            return Err(self.error(key, "got a zero vector, expected a direction"));
+        }
+        Ok((v / largest).normalize())
+    }
+
     /// Exactly three finite numbers.
     pub(super) fn vector(&self, key: &str, value: &[f64]) -> Result<Vector3<f64>, ScenarioError> {
         if value.len() != 3 {

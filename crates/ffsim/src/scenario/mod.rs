@@ -82,6 +82,8 @@ pub struct Environment {
     /// The Sun's and the Moon's third-body pull.
     pub sun: bool,
     pub moon: bool,
+    /// Solar radiation pressure on the panels.
+    pub srp: bool,
 }
 
 /// What stops a run, what it must keep clear of, what it may cost
@@ -123,6 +125,8 @@ pub struct Spacecraft {
     pub mass_kg: f64,
     /// Inertia, body axes, kg·m² (symmetric positive definite, checked).
     pub inertia_kg_m2: Matrix3<f64>,
+    /// The outer surface (none: no surface forces).
+    pub panels: Vec<crate::env::surface::Panel>,
 }
 
 /// The frame an initial attitude is given against.

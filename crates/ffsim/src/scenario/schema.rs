@@ -56,6 +56,9 @@ pub struct EnvironmentSection {
     pub gravity_gradient: Option<ModelSwitch>,
     /// `[environment.third_body]`: the Sun's and the Moon's pull.
     pub third_body: Option<ThirdBodySection>,
+    /// `[environment.srp]`: solar radiation pressure on the panels, with
+    /// the Earth's conical shadow.
+    pub srp: Option<ModelSwitch>,
 }
 
 /// `[environment.third_body]`.
@@ -227,6 +230,25 @@ pub struct SpacecraftSection {
     pub mass_kg: f64,
     /// Inertia about the centre of mass in body axes, kg·m², three rows of three.
     pub inertia_kg_m2: Vec<Vec<f64>>,
+    /// `[[*.spacecraft.panel]]`: the outer surface as flat panels (for the
+    /// surface forces of `[environment]`; none: no surface).
+    #[serde(default, rename = "panel", skip_serializing_if = "Vec::is_empty")]
+    pub panels: Vec<PanelSection>,
+}
+
+/// `[[*.spacecraft.panel]]`.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct PanelSection {
+    /// Area, m².
+    pub area_m2: f64,
+    /// Outward normal, body axes (normalised).
+    pub normal_body: Vec<f64>,
+    /// Centroid from the centre of mass, body axes, m (default 0).
+    pub centroid_body_m: Option<Vec<f64>>,
+    /// Specular and diffuse reflectivities (default 0, 0: black).
+    pub specular: Option<f64>,
+    pub diffuse: Option<f64>,
 }
 
 /// `[*.attitude]`.

@@ -18,6 +18,7 @@ use crate::astro::rotation::Mrp;
 use crate::astro::time::parse_utc;
 use crate::dynamics::integrator::{Method, Tolerances};
 use crate::env::gravity::MAX_ZONAL_DEGREE;
+use crate::env::surface::Panel;
 use nalgebra::Vector3;
 
 /// Default relative tolerance of the adaptive integrators.
@@ -226,6 +227,14 @@ pub fn validate(file: ScenarioFile, source: &str) -> Result<Scenario, ScenarioEr
         }
     }
 
+    let environment = environment(&c, &file.environment)?;
+    if environment.srp && chief.spacecraft.panels.is_empty() && deputies.iter().all(|d| d.spacecraft.panels.is_empty())
+    {
+        return Err(c.error(
+            "environment.srp",
+            "no spacecraft has a surface: give [[chief.spacecraft.panel]] or [[deputy.spacecraft.panel]] tables",
+        ));
+    }
     Ok(Scenario {
         name,
         source: source.to_string(),
@@ -238,7 +247,7 @@ pub fn validate(file: ScenarioFile, source: &str) -> Result<Scenario, ScenarioEr
         deputies,
         control_period_s,
         safety,
-        environment: environment(&c, &file.environment)?,
+        environment,
     })
 }
 
@@ -265,6 +274,7 @@ fn environment(c: &Checker, e: &EnvironmentSection) -> Result<super::Environment
         gravity_gradient: e.gravity_gradient.as_ref().is_some_and(|m| m.enabled.unwrap_or(true)),
         sun,
         moon,
+        srp: e.srp.as_ref().is_some_and(|m| m.enabled.unwrap_or(true)),
     })
 }
 
@@ -441,8 +451,55 @@ fn orbit(c: &Checker, o: &OrbitSection) -> Result<ClassicalElements, ScenarioErr
 fn spacecraft(c: &Checker, key: &str, s: &SpacecraftSection) -> Result<Spacecraft, ScenarioError> {
     let mass_kg = c.positive(&format!("{key}.mass_kg"), s.mass_kg, "a positive mass in kg")?;
     let inertia_kg_m2 = c.inertia(&format!("{key}.inertia_kg_m2"), &s.inertia_kg_m2)?;
-    Ok(Spacecraft { mass_kg, inertia_kg_m2 })
+    let mut panels = Vec::with_capacity(s.panels.len());
+    if s.panels.len() > MAX_PANELS {
+        return Err(
+            c.error(&format!("{key}.panel"), format!("{} panels, expected at most {MAX_PANELS}", s.panels.len()))
+        );
+    }
+    for (i, p) in s.panels.iter().enumerate() {
+        let k = |field: &str| format!("{key}.panel[{i}].{field}");
+        let specular = c.within(&k("specular"), p.specular.unwrap_or(0.0), 0.0, 1.0, "a reflectivity")?;
+        let diffuse = c.within(&k("diffuse"), p.diffuse.unwrap_or(0.0), 0.0, 1.0, "a reflectivity")?;
+        if specular + diffuse > 1.0 {
+            return Err(c.error(
+                &k("diffuse"),
+                format!("specular + diffuse = {}, expected at most 1 (the rest is absorbed)", specular + diffuse),
+            ));
+        }
+        let centroid = c.vector_or_zero(&k("centroid_body_m"), p.centroid_body_m.as_ref())?;
+        if centroid.norm() > MAX_PANEL_DISTANCE_M {
+            return Err(c.error(
+                &k("centroid_body_m"),
+                format!("{:.3} m from the centre of mass, expected at most {MAX_PANEL_DISTANCE_M} m", centroid.norm()),
+            ));
+        }
+        panels.push(Panel {
+            area_m2: panel_area(c, &k("area_m2"), p.area_m2)?,
+            normal_body: c.direction(&k("normal_body"), &p.normal_body)?,
+            centroid_body_m: centroid,
+            specular,
+            diffuse,
+        });
+    }
+    Ok(Spacecraft { mass_kg, inertia_kg_m2, panels })
 }
+
+/// A panel area, m², in (0, [`MAX_PANEL_AREA_M2`]].
+fn panel_area(c: &Checker, key: &str, area: f64) -> Result<f64, ScenarioError> {
+    let area = c.positive(key, area, "an area in m²")?;
+    if area > MAX_PANEL_AREA_M2 {
+        return Err(c.error(key, format!("got {area} m², expected at most {MAX_PANEL_AREA_M2} m²")));
+    }
+    Ok(area)
+}
+
+/// The most panels a spacecraft may have.
+pub const MAX_PANELS: usize = 64;
+/// The largest panel accepted, m².
+pub const MAX_PANEL_AREA_M2: f64 = 1e4;
+/// The farthest panel centroid from the centre of mass accepted, m.
+pub const MAX_PANEL_DISTANCE_M: f64 = 100.0;
 
 fn attitude(c: &Checker, key: &str, s: &AttitudeSection) -> Result<InitialAttitude, ScenarioError> {
     let sigma = c.vector_or_zero(&format!("{key}.mrp"), s.mrp.as_ref())?;

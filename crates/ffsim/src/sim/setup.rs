@@ -13,6 +13,7 @@ use crate::astro::hill::HillFrame;
 use crate::astro::rotation::{Dcm, Quaternion};
 use crate::dynamics::formation::{FormationDynamics, SpacecraftBody, SpacecraftTruth, STATE_SIZE};
 use crate::env::gravity::Gravity;
+use crate::env::srp::SolarRadiationPressure;
 use crate::env::third_body::{Body, ThirdBody};
 use crate::env::torque::GravityGradient;
 use crate::env::{ForceModel, TorqueModel};
@@ -58,11 +59,24 @@ pub fn build(scenario: &Scenario) -> Result<(FormationDynamics, Vec<f64>), SimEr
     if scenario.environment.gravity_gradient {
         torques.push(Box::new(GravityGradient::new(gravity.mu())));
     }
+    let srp = scenario.environment.srp.then(|| {
+        let panels = std::iter::once(&scenario.chief.spacecraft)
+            .chain(scenario.deputies.iter().map(|d| &d.spacecraft))
+            .map(|s| s.panels.clone())
+            .collect();
+        SolarRadiationPressure::new(panels)
+    });
+    if let Some(srp) = &srp {
+        torques.push(Box::new(srp.clone()));
+    }
     let mut forces: Vec<Box<dyn ForceModel>> = vec![Box::new(gravity)];
     for (on, body) in [(scenario.environment.sun, Body::Sun), (scenario.environment.moon, Body::Moon)] {
         if on {
             forces.push(Box::new(ThirdBody::new(body)));
         }
+    }
+    if let Some(srp) = srp {
+        forces.push(Box::new(srp));
     }
     Ok((FormationDynamics::new(bodies, forces, torques, epoch_tt), y))
 }

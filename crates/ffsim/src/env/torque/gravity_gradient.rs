@@ -104,6 +104,7 @@ mod tests {
             })
             .sum::<Vector3<f64>>();
         let state = SpacecraftState {
+            spacecraft: 0,
             time_s: 0.0,
             tt_seconds_past_j2000: 0.0,
             position_eci,
