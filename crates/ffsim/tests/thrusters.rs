@@ -620,8 +620,8 @@ fn the_flight_software_counts_its_own_propellant() {
 /// contributes exactly nothing; on, the loop — whose flight software does
 /// not model it — holds position but points at 119″ RMS instead of 1.5″,
 /// 56″ with an attitude integral (the torque turns at twice the orbit rate,
-/// faster than the integral's 600 s): the disturbance issue #12's flight
-/// software must model (`docs/validation.md`).
+/// faster than the integral's 600 s); modelled in the flight software's
+/// feed-forward (`control.model.gravity_gradient`), 1.4″ (`docs/validation.md`).
 #[test]
 fn the_gravity_gradient_torque_on_the_feep_mission() {
     use ffsim::scenario::schema::ModelSwitch;
@@ -664,7 +664,18 @@ fn the_gravity_gradient_torque_on_the_feep_mission() {
         integral.metrics.position_error_rms_m,
         integral.metrics.attitude_error_rms_rad / ARCSEC
     );
+    // The flight software modelling it in its feed-forward.
+    let modelled = metrics_of(Preset::FormationKeepingFeep, |f| {
+        f.environment.gravity_gradient = Some(ModelSwitch::default());
+        common::control(f, 0).model.gravity_gradient = true;
+    });
+    println!(
+        "modelled by the flight software: {:.3e} m, {:.3} arcsec",
+        modelled.metrics.position_error_rms_m,
+        modelled.metrics.attitude_error_rms_rad / ARCSEC
+    );
     near("pointing with the gradient", day.metrics.attitude_error_rms_rad / ARCSEC, 118.6, 0.1);
     near("pointing with the gradient and an integral", integral.metrics.attitude_error_rms_rad / ARCSEC, 56.0, 0.1);
+    near("pointing with the gradient modelled", modelled.metrics.attitude_error_rms_rad / ARCSEC, 1.38, 0.1);
     assert!(day.metrics.position_error_rms_m < 1e-3 && integral.metrics.position_error_rms_m < 1e-3);
 }

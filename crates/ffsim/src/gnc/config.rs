@@ -20,6 +20,8 @@ pub struct ModelConstants {
     pub mass_kg: f64,
     /// The deputy's inertia about its centre of mass, body axes, kg·m².
     pub inertia_kg_m2: Matrix3<f64>,
+    /// Whether it models the gravity-gradient torque (in its feed-forward).
+    pub gravity_gradient: bool,
 }
 
 /// One deputy's flight software.

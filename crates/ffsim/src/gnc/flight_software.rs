@@ -22,7 +22,7 @@
 use super::command::Command;
 use super::config::{FlightSoftwareConfig, ModelConstants};
 use super::control::bandwidth::{loop_rates, LoopRates};
-use super::control::sdre::FeedforwardPoint;
+use super::control::sdre::{FeedforwardPoint, Known};
 use super::control::{Design, GainFailure, SdreController, SdreSetupError};
 use super::guidance::{Guidance, GuidanceError, ShootingReport};
 use super::measurement::Measurement;
@@ -31,6 +31,7 @@ use super::model::sdc::{BodyModel, SdcModel};
 use super::model::target::TargetState;
 use super::nav::{Knowledge, NavError};
 use crate::astro::rotation::{Dcm, Mrp};
+use crate::env::torque::GravityGradient;
 use crate::event_log::{Event, EventLog};
 use nalgebra::{DMatrix, DVector};
 use std::time::Instant;
@@ -218,10 +219,19 @@ impl FlightSoftware {
             self.x.rows_mut(3 * block, 3).copy_from(v);
         }
         self.x.rows_mut(12, self.integrals.len()).copy_from(&self.integrals);
-        let known = match self.controller.feedforward_point() {
+        let acceleration_hill = match self.controller.feedforward_point() {
             FeedforwardPoint::State => view.unmodelled_acceleration(&rho, &rho_dot),
             FeedforwardPoint::Reference => view.unmodelled_acceleration(&target.position, &target.velocity),
         };
+        // Its own model of the gravity-gradient torque, at its knowledge.
+        let angular_acceleration_body = if self.constants.gravity_gradient {
+            let body = &self.controller.model().body;
+            let r_body = bn.apply(&(k.chief_position_eci + k.relative_position_eci));
+            body.inertia_inverse * GravityGradient::new(self.constants.mu_m3_s2).torque(&r_body, &body.inertia)
+        } else {
+            nalgebra::Vector3::zeros()
+        };
+        let known = Known { acceleration_hill, angular_acceleration_body };
         let outcome = self.controller.command_with(t, &view.motion, &target, &self.x, &known);
         self.tick_failure = outcome.failure.clone();
         if let Some(failure) = outcome.failure {
@@ -377,6 +387,7 @@ mod tests {
                 gravity: ChiefGravity::J2 { j2: EGM96_ZONALS[0], radius: R_EARTH },
                 mass_kg: 120.0,
                 inertia_kg_m2: Matrix3::from_diagonal(&Vector3::new(10.0, 12.0, 8.0)),
+                gravity_gradient: false,
             },
             actuation: ActuationModel::ideal_wrench(),
             guidance: GuidanceConfig { translation, attitude: AttitudeTarget::HillAligned },

@@ -416,5 +416,6 @@ fn model_constants(
             Some(rows) => c.inertia(&k("inertia_kg_m2"), rows)?,
             None => defaults.spacecraft.inertia_kg_m2,
         },
+        gravity_gradient: m.gravity_gradient,
     })
 }

@@ -611,6 +611,9 @@ pub struct ModelSection {
     /// The centre of mass its thruster model assumes, body axes from the
     /// layout origin, m (default: the actuators' `centre_of_mass_body_m`).
     pub centre_of_mass_body_m: Option<Vec<f64>>,
+    /// It models the gravity-gradient torque in its feed-forward (default false).
+    #[serde(default)]
+    pub gravity_gradient: bool,
 }
 
 /// `control.design`.

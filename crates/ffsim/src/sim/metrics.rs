@@ -275,6 +275,7 @@ mod tests {
             gravity: ChiefGravity::Keplerian,
             mass_kg: 100.0,
             inertia_kg_m2: Matrix3::identity(),
+            gravity_gradient: false,
         };
         let settings = MetricsSettings { settling_time_s, settle_position_m: 0.01, settle_attitude_rad: 1e-3 };
         ControlMetrics::new(settings, &guidance, &constants)

@@ -36,7 +36,7 @@ use super::feedforward::{drift_wrench, Feedforward};
 use super::lqr::{linearised, LinearBaseline};
 use super::margin::MarginWorkspace;
 use super::timing::UpdateTimes;
-use crate::gnc::model::sdc::model::EV;
+use crate::gnc::model::sdc::model::{DW, EV};
 use crate::gnc::model::sdc::scaling::Scaling;
 use crate::gnc::model::sdc::{ChiefMotion, SdcModel, SdcSystem};
 use crate::gnc::model::target::TargetState;
@@ -178,6 +178,21 @@ pub enum SdreSetupError {
     Integrals,
     #[error("`{0}` must be finite and > 0, got {1}")]
     Setting(&'static str, f64),
+}
+
+/// What the flight software knows of the motion beyond its SDC form, added
+/// to the drift.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Known {
+    /// An acceleration of the relative motion, Hill axes, m/s²: the
+    /// differential J2 and the frame terms of a J2 chief
+    /// ([`crate::gnc::model::chief::ChiefView::unmodelled_acceleration`],
+    /// evaluated where [`SdreController::feedforward_point`] says).
+    pub acceleration_hill: Vector3<f64>,
+    /// An angular acceleration of the body, body axes, rad/s²: J⁻¹ times a
+    /// modelled environment torque (the gravity gradient). Not used by the
+    /// linear `lqr` design's constant feed-forward.
+    pub angular_acceleration_body: Vector3<f64>,
 }
 
 /// What one tick did (the command itself is [`SdreController::input`]).
@@ -350,15 +365,12 @@ impl SdreController {
     /// The command for the state `x` (the model's order) at `time_s`; see
     /// [`Self::command_with`].
     pub fn command(&mut self, time_s: f64, chief: &ChiefMotion, target: &TargetState, x: &DVector<f64>) -> TickOutcome {
-        self.command_with(time_s, chief, target, x, &Vector3::zeros())
+        self.command_with(time_s, chief, target, x, &Known::default())
     }
 
-    /// One tick: the command u for the state `x`, with a known acceleration
-    /// of the relative motion (Hill axes, m/s²) that the Keplerian SDC form
-    /// leaves out — the differential J2 and the frame terms of a J2 chief
-    /// ([`crate::gnc::model::chief::ChiefView::unmodelled_acceleration`]) —
-    /// added to the drift d, so the feed-forward compensates it (evaluated
-    /// where [`Self::feedforward_point`] says). The command is then
+    /// One tick: the command u for the state `x`, with what the flight
+    /// software knows that the SDC form leaves out ([`Known`]) added to the
+    /// drift d, so the feed-forward compensates it. The command is then
     /// [`Self::input`].
     pub fn command_with(
         &mut self,
@@ -366,8 +378,9 @@ impl SdreController {
         chief: &ChiefMotion,
         target: &TargetState,
         x: &DVector<f64>,
-        known_acceleration: &Vector3<f64>,
+        known: &Known,
     ) -> TickOutcome {
+        let known_acceleration = &known.acceleration_hill;
         let _ = time_s;
         let started = Instant::now();
         // The linear LQR never uses the SDC model at the state.
@@ -375,6 +388,7 @@ impl SdreController {
             self.model.build(chief, target, x, &mut self.system);
             for i in 0..3 {
                 self.system.d[EV + i] += known_acceleration[i];
+                self.system.d[DW + i] += known.angular_acceleration_body[i];
             }
             remove_absent_inputs(&mut self.system, &self.inputs_on);
         }
