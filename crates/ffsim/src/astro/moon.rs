@@ -26,10 +26,8 @@
 //!
 //! Checked against JPL DE421 over 2000–2049 (`docs/validation.md`).
 
+use super::ecliptic::to_equator;
 use nalgebra::Vector3;
-
-/// Obliquity of the ecliptic at J2000, rad.
-const OBLIQUITY_RAD: f64 = 23.439_291_11 * std::f64::consts::PI / 180.0;
 
 /// The geocentric Moon position at `tt_seconds_past_j2000`, m, J2000 axes.
 pub fn moon_position(tt_seconds_past_j2000: f64) -> Vector3<f64> {
@@ -76,9 +74,7 @@ pub fn moon_position(tt_seconds_past_j2000: f64) -> Vector3<f64> {
     let r = distance_km * 1e3;
     let (sl, cl) = longitude.sin_cos();
     let (sb, cb) = latitude.sin_cos();
-    let ecliptic = Vector3::new(r * cl * cb, r * sl * cb, r * sb);
-    let (se, ce) = OBLIQUITY_RAD.sin_cos();
-    Vector3::new(ecliptic.x, ce * ecliptic.y - se * ecliptic.z, se * ecliptic.y + ce * ecliptic.z)
+    to_equator(&Vector3::new(r * cl * cb, r * sl * cb, r * sb))
 }
 
 #[cfg(test)]

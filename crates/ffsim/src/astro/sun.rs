@@ -24,14 +24,12 @@
 //! within 30″ in direction (observed 26.5″; 31.8″ without the barycentre
 //! term), `docs/validation.md`.
 
+use super::ecliptic::to_equator;
 use super::moon::moon_position;
 use nalgebra::Vector3;
 
 /// The Earth-to-Moon mass ratio (DE421's EMRAT).
 const EARTH_MOON_MASS_RATIO: f64 = 81.300_569_069_9;
-
-/// Obliquity of the ecliptic at J2000, rad.
-const OBLIQUITY_RAD: f64 = 23.439_291_11 * std::f64::consts::PI / 180.0;
 
 /// The geocentric Sun position at `tt_seconds_past_j2000`, m, J2000 axes.
 pub fn sun_position(tt_seconds_past_j2000: f64) -> Vector3<f64> {
@@ -43,7 +41,7 @@ pub fn sun_position(tt_seconds_past_j2000: f64) -> Vector3<f64> {
     let lambda = perigee + m + 6892.0 * arcsec * m.sin() + 72.0 * arcsec * (2.0 * m).sin();
     let r = (149.619 - 2.499 * m.cos() - 0.021 * (2.0 * m).cos()) * 1e9;
     let (s, c) = lambda.sin_cos();
-    let from_barycentre = Vector3::new(r * c, r * s * OBLIQUITY_RAD.cos(), r * s * OBLIQUITY_RAD.sin());
+    let from_barycentre = to_equator(&Vector3::new(r * c, r * s, 0.0));
     from_barycentre + moon_position(tt_seconds_past_j2000) / (1.0 + EARTH_MOON_MASS_RATIO)
 }
 
