@@ -43,27 +43,11 @@ fn every_dispersed_case_settles() {
             common::dispersed(&base, &at_epoch, &errors)
         })
         .collect();
-    let results: Vec<(usize, Option<f64>, f64, f64)> = std::thread::scope(|scope| {
-        let handles: Vec<_> = cases
-            .chunks(CASES / 2)
-            .enumerate()
-            .map(|(half, chunk)| {
-                scope.spawn(move || {
-                    chunk
-                        .iter()
-                        .enumerate()
-                        .map(|(i, s)| {
-                            let case = half * CASES / 2 + i;
-                            let summary = run(s, |_| Ok(())).unwrap_or_else(|e| panic!("case {case}: {e}"));
-                            assert_eq!(summary.status, RunStatus::Completed, "case {case}: {:?}", summary.error);
-                            let m = summary.deputies[0].control.as_ref().unwrap().metrics;
-                            (case, m.settling_time_s, m.position_error_max_m, m.attitude_error_max_rad)
-                        })
-                        .collect::<Vec<_>>()
-                })
-            })
-            .collect();
-        handles.into_iter().flat_map(|h| h.join().unwrap()).collect()
+    let results: Vec<(usize, Option<f64>, f64, f64)> = common::on_two_threads(&cases, |case, s| {
+        let summary = run(s, |_| Ok(())).unwrap_or_else(|e| panic!("case {case}: {e}"));
+        assert_eq!(summary.status, RunStatus::Completed, "case {case}: {:?}", summary.error);
+        let m = summary.deputies[0].control.as_ref().unwrap().metrics;
+        (case, m.settling_time_s, m.position_error_max_m, m.attitude_error_max_rad)
     });
     let mut worst = (0, 0.0);
     for (case, settled, position_max, attitude_max) in &results {

@@ -228,25 +228,9 @@ fn feep_campaign(cases: usize) -> (f64, f64) {
     let at_epoch = common::target_at_epoch(&base);
     let mut rng = SeededRng::new(0xfee9_0011);
     let scenarios: Vec<_> = (0..cases).map(|_| common::dispersed(&base, &at_epoch, &feep_errors(&mut rng))).collect();
-    let results: Vec<(usize, f64, f64)> = std::thread::scope(|scope| {
-        let handles: Vec<_> = scenarios
-            .chunks(cases.div_ceil(2))
-            .enumerate()
-            .map(|(half, chunk)| {
-                scope.spawn(move || {
-                    chunk
-                        .iter()
-                        .enumerate()
-                        .map(|(i, s)| {
-                            let case = half * cases.div_ceil(2) + i;
-                            let m = control_of(&completed(s), 0).metrics;
-                            (case, m.position_error_rms_m, m.attitude_error_rms_rad)
-                        })
-                        .collect::<Vec<_>>()
-                })
-            })
-            .collect();
-        handles.into_iter().flat_map(|h| h.join().unwrap()).collect()
+    let results: Vec<(usize, f64, f64)> = common::on_two_threads(&scenarios, |case, s| {
+        let m = control_of(&completed(s), 0).metrics;
+        (case, m.position_error_rms_m, m.attitude_error_rms_rad)
     });
     let within = results.iter().filter(|(_, p, a)| *p <= 5e-3 && *a <= 5.0 * ARCSEC).count();
     let worst_p = results.iter().map(|r| r.1).fold(0.0, f64::max);
@@ -427,18 +411,23 @@ struct OacsRow {
     settled_s: Option<f64>,
 }
 
-fn oacs_row(preset: Preset) -> OacsRow {
-    let c = metrics_of(preset, |_| {});
-    let t = c.thrusters.expect("thrusters");
-    OacsRow {
-        position_rms_m: c.metrics.position_error_rms_m,
-        attitude_rms_arcsec: c.metrics.attitude_error_rms_rad / ARCSEC,
-        delta_v_m_s: t.usage.delta_v_m_s,
-        propellant_kg: t.usage.propellant_kg,
-        on_time_s: t.usage.thrusters.iter().map(|u| u.on_time_s).sum(),
-        pulses: t.usage.thrusters.iter().map(|u| u.pulses).sum(),
-        settled_s: c.metrics.settling_time_s,
+impl OacsRow {
+    fn of(c: &ControlSummary) -> Self {
+        let u = &c.thrusters.as_ref().expect("thrusters").usage;
+        OacsRow {
+            position_rms_m: c.metrics.position_error_rms_m,
+            attitude_rms_arcsec: c.metrics.attitude_error_rms_rad / ARCSEC,
+            delta_v_m_s: u.delta_v_m_s,
+            propellant_kg: u.propellant_kg,
+            on_time_s: u.total_on_time_s(),
+            pulses: u.total_pulses(),
+            settled_s: c.metrics.settling_time_s,
+        }
     }
+}
+
+fn oacs_row(preset: Preset) -> OacsRow {
+    OacsRow::of(&metrics_of(preset, |_| {}))
 }
 
 /// `value` within `fraction` of `expected`.
@@ -534,16 +523,7 @@ fn allocated(preset: Preset, force_n: f64, torque_n_m: f64) -> OacsRow {
         let w = &mut common::control(f, 0).weights;
         (w.thrust_n, w.force_n, w.torque_n_m) = (None, Some(force_n), Some(torque_n_m));
     });
-    let t = c.thrusters.expect("thrusters");
-    OacsRow {
-        position_rms_m: c.metrics.position_error_rms_m,
-        attitude_rms_arcsec: c.metrics.attitude_error_rms_rad / ARCSEC,
-        delta_v_m_s: t.usage.delta_v_m_s,
-        propellant_kg: t.usage.propellant_kg,
-        on_time_s: t.usage.thrusters.iter().map(|u| u.on_time_s).sum(),
-        pulses: t.usage.thrusters.iter().map(|u| u.pulses).sum(),
-        settled_s: c.metrics.settling_time_s,
-    }
+    OacsRow::of(&c)
 }
 
 /// Coupled against allocated on the same pairs12 hardware, the input sizes

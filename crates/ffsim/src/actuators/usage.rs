@@ -51,6 +51,16 @@ impl ThrusterUsage {
         Self { thrusters: vec![ThrusterUse::default(); thrusters], open: vec![false; thrusters], ..Self::default() }
     }
 
+    /// Σ on-time of every thruster, s.
+    pub fn total_on_time_s(&self) -> f64 {
+        self.thrusters.iter().map(|u| u.on_time_s).sum()
+    }
+
+    /// Σ pulses of every thruster.
+    pub fn total_pulses(&self) -> u64 {
+        self.thrusters.iter().map(|u| u.pulses).sum()
+    }
+
     /// A tick's command, scaled down (`saturated`) or not.
     pub fn record_tick(&mut self, saturated: bool) {
         self.ticks += 1;
@@ -95,6 +105,7 @@ mod tests {
         assert_eq!(u.thrusters[0], ThrusterUse { on_time_s: 4.0, pulses: 2, impulse_n_s: 6.0 });
         assert_eq!(u.thrusters[1], ThrusterUse { on_time_s: 1.0, pulses: 1, impulse_n_s: 2.0 });
         assert_eq!(u.propellant_kg, 6.0 * 0.5 + 2.0);
+        assert_eq!((u.total_on_time_s(), u.total_pulses()), (5.0, 3));
         assert_eq!(u.delta_v_m_s, 0.8);
         u.record_tick(true);
         u.record_tick(false);

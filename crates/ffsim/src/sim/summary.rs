@@ -339,8 +339,8 @@ fn control_table(rows: &[(&String, &ControlSummary)]) -> String {
                 t.duty_cycle,
                 u.propellant_kg,
                 u.delta_v_m_s,
-                u.thrusters.iter().map(|x| x.on_time_s).sum::<f64>(),
-                u.thrusters.iter().map(|x| x.pulses).sum::<u64>(),
+                u.total_on_time_s(),
+                u.total_pulses(),
                 100.0 * u.thrust_saturation_fraction,
             ));
         }

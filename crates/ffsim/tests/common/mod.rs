@@ -165,3 +165,20 @@ pub fn dispersed(base: &ScenarioFile, at_epoch: &(TargetState, Vector3<f64>), er
         Some((bt * omega_th + errors.rate).map(f64::to_degrees).as_slice().to_vec());
     validate(file, "<dispersed case>").unwrap_or_else(|e| panic!("{e}"))
 }
+
+/// `f(index, item)` for every item, split over two threads (the machines
+/// have two cores), the results in item order.
+pub fn on_two_threads<T: Sync, R: Send>(items: &[T], f: impl Fn(usize, &T) -> R + Sync) -> Vec<R> {
+    let half = items.len().div_ceil(2).max(1);
+    let f = &f;
+    std::thread::scope(|scope| {
+        let handles: Vec<_> = items
+            .chunks(half)
+            .enumerate()
+            .map(|(k, chunk)| {
+                scope.spawn(move || chunk.iter().enumerate().map(|(i, x)| f(k * half + i, x)).collect::<Vec<_>>())
+            })
+            .collect();
+        handles.into_iter().flat_map(|h| h.join().unwrap()).collect()
+    })
+}
