@@ -1,6 +1,11 @@
 //! Truth propagation cost: one chief and one deputy (translation + attitude),
-//! J2 gravity, RK4 at 1 s, one day. Criterion's throughput is in
-//! spacecraft-steps, so the cost per spacecraft-step is 1 / throughput.
+//! RK4 at 1 s, one day: J2 gravity alone, and the full environment (issue
+//! #12: EGM96 20×20 on the rotating Earth with the EOP table, NRLMSISE-00
+//! drag with the space-weather table, Sun and Moon, radiation pressure with
+//! the conical eclipse, on the panel models of
+//! `leo-formation-keeping-feep-environment.toml`; gravity-gradient,
+//! magnetic (IGRF-14), drag and radiation torques). Criterion's throughput
+//! is in spacecraft-steps, so the cost per spacecraft-step is 1 / throughput.
 //!
 //! `cargo bench -p ffsim --bench propagation`; results in docs/benchmarks.md.
 
@@ -22,7 +27,22 @@ const STEP_S: f64 = 1.0;
 fn scenario() -> Scenario {
     common::preset(Preset::Pair, |f| {
         f.output_interval_s = DAY_S;
-        f.gravity = GravitySection { model: GravityKind::J2, degree: None };
+        f.gravity = GravitySection { model: GravityKind::J2, degree: None, order: None, field: None };
+        f.integrator = IntegratorSection { method: MethodKind::Rk4, step_s: Some(STEP_S), ..Default::default() };
+        f.chief.attitude.angular_velocity_deg_s = Some(vec![0.1, -0.2, 0.3]);
+        f.deputies[0].attitude.angular_velocity_deg_s = Some(vec![0.5, 0.1, -0.2]);
+    })
+}
+
+/// The same pair in the full environment of the FEEP environment mission.
+fn full_environment() -> Scenario {
+    let env = Preset::FormationKeepingFeepEnvironment.file().unwrap();
+    common::preset(Preset::Pair, |f| {
+        f.output_interval_s = DAY_S;
+        f.gravity = env.gravity.clone();
+        f.environment = env.environment.clone();
+        f.chief.spacecraft = env.chief.spacecraft.clone();
+        f.deputies[0].spacecraft = env.deputies[0].spacecraft.clone();
         f.integrator = IntegratorSection { method: MethodKind::Rk4, step_s: Some(STEP_S), ..Default::default() };
         f.chief.attitude.angular_velocity_deg_s = Some(vec![0.1, -0.2, 0.3]);
         f.deputies[0].attitude.angular_velocity_deg_s = Some(vec![0.5, 0.1, -0.2]);
@@ -30,6 +50,19 @@ fn scenario() -> Scenario {
 }
 
 fn one_day_rk4(c: &mut Criterion) {
+    let full = full_environment();
+    let mut group = c.benchmark_group("truth");
+    group.sample_size(10);
+    group.throughput(Throughput::Elements(2 * (DAY_S / STEP_S) as u64));
+    group.bench_function("chief+deputy, full environment, RK4 1 s, 1 day", |b| {
+        b.iter(|| {
+            let mut sim = Simulation::new(&full).unwrap();
+            sim.advance_to(DAY_S).unwrap();
+            black_box(sim.state()[0])
+        })
+    });
+    group.finish();
+
     let scenario = scenario();
     let spacecraft = 1 + scenario.deputies.len();
     let mut group = c.benchmark_group("truth");

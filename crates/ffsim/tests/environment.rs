@@ -82,6 +82,7 @@ fn panels() -> Vec<ffsim::scenario::schema::PanelSection> {
         centroid_body_m: Some(n.iter().map(|x| x * 0.5).collect()),
         specular: Some(0.2),
         diffuse: Some(0.3),
+        drag_coefficient: None,
     };
     let mut out: Vec<PanelSection> =
         [[1.0, 0.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, 1.0], [0.0, 0.0, -1.0]]
@@ -94,6 +95,7 @@ fn panels() -> Vec<ffsim::scenario::schema::PanelSection> {
         centroid_body_m: Some(vec![0.0, 1.5, 0.2]),
         specular: Some(0.1),
         diffuse: Some(0.1),
+        drag_coefficient: None,
     });
     out
 }
@@ -125,7 +127,7 @@ fn radiation_pressure_acts_on_the_panels() {
     .unwrap();
     assert_ne!(plain, on);
     assert!(summary.assumptions.truth_forces.iter().any(|f| f.starts_with("solar radiation pressure")));
-    assert_eq!(summary.assumptions.truth_torques, vec!["solar radiation pressure".to_string()]);
+    assert_eq!(summary.assumptions.truth_torques, vec!["solar radiation pressure (conical shadow)".to_string()]);
     let refused = |edit: &dyn Fn(&mut ScenarioFile)| {
         let mut f = common::preset_file(Preset::FormationKeeping, |_| {});
         edit(&mut f);

@@ -252,7 +252,8 @@ fn zonal_gravity_matches_orekit() {
         for &n in &f.degrees {
             let zonals = &EGM96_ZONALS[..n - 1];
             let non_central = zonal_acceleration(GM_EARTH, R_EARTH, zonals, &r);
-            let full = Gravity::egm96_zonal(n).expect("degree 2..6").acceleration_at(&r);
+            let full =
+                Gravity::egm96_zonal(n).expect("degree 2..6").acceleration_at(&r, &ffsim::env::Ephemerides::NONE);
             let potential = zonal_potential(GM_EARTH, R_EARTH, zonals, &r);
             let key = n.to_string();
             let orekit = reference(&c.orekit[&key]);

@@ -3,6 +3,7 @@
 //! the two-body problem.
 
 pub mod constants;
+pub mod earth_orientation;
 pub mod ecliptic;
 pub mod elements;
 pub mod ellipsoid;

@@ -223,6 +223,27 @@ pub fn tt_seconds_past_j2000(epoch: &Epoch) -> f64 {
     epoch.to_tt_since_j2k().to_seconds()
 }
 
+/// TAI − UTC in effect at `epoch`, s (hifitime's IERS table; during an
+/// inserted second, the new offset).
+pub fn tai_minus_utc_s(epoch: &Epoch) -> f64 {
+    let tai_ns = epoch.to_tai_duration().total_nanoseconds();
+    let (utc_ns, _) = utc_from_tai(tai_ns);
+    (tai_ns - utc_ns) as f64 / NANOSECONDS_PER_SECOND as f64
+}
+
+/// The instant `tt_s` TT seconds past J2000 (the inverse of [`tt_seconds_past_j2000`]).
+pub fn epoch_from_tt_seconds_past_j2000(tt_s: f64) -> Epoch {
+    Epoch::from_tt_duration(Duration::from_seconds(tt_s)) + (j2000_tt() - Epoch::from_tt_duration(Duration::ZERO))
+}
+
+/// 2000-01-01T12:00:00 TT.
+fn j2000_tt() -> Epoch {
+    Epoch::from_gregorian(2000, 1, 1, 12, 0, 0, 0, TimeScale::TT)
+}
+
+/// TT − TAI, s (IAU 1991 definition of TT).
+pub const TT_MINUS_TAI_S: f64 = 32.184;
+
 /// TDB seconds past J2000.
 pub fn tdb_seconds_past_j2000(epoch: &Epoch) -> f64 {
     epoch.to_tdb_seconds()

@@ -22,9 +22,11 @@
 
 use super::integrator::{DerivativeError, OdeSystem};
 use super::rigid_body::angular_acceleration;
+use crate::astro::earth_orientation::EarthOrientation;
 use crate::astro::rotation::Quaternion;
-use crate::env::{ForceModel, SpacecraftState, TorqueModel};
+use crate::env::{Ephemerides, ForceModel, Needs, SpacecraftState, TorqueModel, WrenchModel};
 use nalgebra::{Matrix3, Vector3, Vector4};
+use std::sync::Arc;
 
 /// Numbers per spacecraft in the flat state vector.
 pub const STATE_SIZE: usize = 15;
@@ -104,6 +106,12 @@ pub struct FormationDynamics {
     wrenches: Vec<[Vector3<f64>; 2]>,
     /// The thrusters' mass rate per spacecraft, kg/s.
     mass_rates: Vec<f64>,
+    /// The Earth's orientation for the Earth-fixed models (none: identity).
+    earth: Option<Arc<EarthOrientation>>,
+    /// What the models read of the instant's geometry.
+    needs: Needs,
+    /// Models of a force and a torque together (the surface forces).
+    surfaces: Vec<Box<dyn WrenchModel>>,
 }
 
 impl FormationDynamics {
@@ -116,26 +124,67 @@ impl FormationDynamics {
     ) -> Self {
         let wrenches = vec![[Vector3::zeros(); 2]; bodies.len()];
         let mass_rates = vec![0.0; bodies.len()];
-        Self { bodies, forces, torques, epoch_tt_seconds, wrenches, mass_rates }
+        let needs =
+            forces.iter().map(|f| f.needs()).chain(torques.iter().map(|t| t.needs())).fold(Needs::default(), Needs::or);
+        Self {
+            bodies,
+            forces,
+            torques,
+            epoch_tt_seconds,
+            wrenches,
+            mass_rates,
+            earth: None,
+            needs,
+            surfaces: Vec::new(),
+        }
     }
 
-    /// The force models' names, in order (for the summary).
+    /// The same dynamics with the Earth oriented by `earth` (for the
+    /// Earth-fixed models; without it their Earth-fixed axes are the ECI axes).
+    pub fn with_earth_orientation(mut self, earth: Arc<EarthOrientation>) -> Self {
+        self.earth = Some(earth);
+        self
+    }
+
+    /// What the models read of the instant's geometry.
+    pub fn needs(&self) -> Needs {
+        self.needs
+    }
+
+    /// The instant's Earth orientation, Sun and Moon, as far as the models need them.
+    pub fn ephemerides(&self, t: f64) -> Ephemerides {
+        Ephemerides::at(self.epoch_tt_seconds + t, self.earth.as_deref(), self.needs)
+    }
+
+    /// The force models' names, in order, the surface models last (for the summary).
     pub fn force_names(&self) -> Vec<String> {
-        self.forces.iter().map(|f| f.name().to_string()).collect()
+        self.forces.iter().map(|f| f.name().to_string()).chain(self.surface_names()).collect()
     }
 
-    /// The torque models' names, in order (for the summary).
+    /// The torque models' names, in order, the surface models last (for the summary).
     pub fn torque_names(&self) -> Vec<String> {
-        self.torques.iter().map(|t| t.name().to_string()).collect()
+        self.torques.iter().map(|t| t.name().to_string()).chain(self.surface_names()).collect()
+    }
+
+    fn surface_names(&self) -> impl Iterator<Item = String> + '_ {
+        self.surfaces.iter().map(|w| w.name().to_string())
+    }
+
+    /// Add a model of a force and a torque together (evaluated once for both).
+    pub fn add_wrench_model(&mut self, model: Box<dyn WrenchModel>) {
+        self.needs = self.needs.or(model.needs());
+        self.surfaces.push(model);
     }
 
     /// Add a force model (summed with the others from now on).
     pub fn add_force(&mut self, force: Box<dyn ForceModel>) {
+        self.needs = self.needs.or(force.needs());
         self.forces.push(force);
     }
 
     /// Add a torque model.
     pub fn add_torque(&mut self, torque: Box<dyn TorqueModel>) {
+        self.needs = self.needs.or(torque.needs());
         self.torques.push(torque);
     }
 
@@ -172,6 +221,11 @@ impl FormationDynamics {
 
     /// Absolute state of spacecraft `index` as the models see it.
     pub fn spacecraft_state(&self, t: f64, y: &[f64], index: usize) -> SpacecraftState {
+        self.state_with(t, y, index, self.ephemerides(t))
+    }
+
+    /// As [`Self::spacecraft_state`] with the instant's ephemerides given.
+    fn state_with(&self, t: f64, y: &[f64], index: usize, ephemerides: Ephemerides) -> SpacecraftState {
         let chief = SpacecraftTruth::read(y, 0);
         let own = SpacecraftTruth::read(y, index);
         let (position_eci, velocity_eci) = if index == 0 {
@@ -189,6 +243,7 @@ impl FormationDynamics {
             angular_velocity_body: own.angular_velocity_body,
             mass_kg: own.mass_kg,
             inertia_body: self.bodies[index].inertia_body,
+            ephemerides,
         }
     }
 
@@ -210,7 +265,48 @@ impl FormationDynamics {
         for force in &self.forces {
             total += checked(force.name(), t, force.acceleration_eci(&state))?;
         }
-        Ok(total)
+        Ok(total + self.surface_wrench(t, &state)?.0)
+    }
+
+    /// The surface models' acceleration (ECI) and torque (body) on one spacecraft.
+    fn surface_wrench(&self, t: f64, state: &SpacecraftState) -> Result<(Vector3<f64>, Vector3<f64>), DerivativeError> {
+        let (mut force, mut torque) = (Vector3::zeros(), Vector3::zeros());
+        for model in &self.surfaces {
+            let (f, tau) = model.wrench_body(state);
+            force += checked(model.name(), t, f)?;
+            torque += checked(model.name(), t, tau)?;
+        }
+        let acceleration = if force == Vector3::zeros() {
+            force
+        } else {
+            state.attitude.to_dcm().transpose().apply(&force) / state.mass_kg
+        };
+        Ok((acceleration, torque))
+    }
+
+    /// Each model's share of deputy `index`'s environment (index ≥ 1): the
+    /// differential acceleration `a(deputy) − a(chief)` of every force model
+    /// (ECI, m/s²) into `forces`, and the torque of every torque model on the
+    /// deputy (body, N·m) into `torques`, in model order (for the summary's
+    /// disturbance statistics; the buffers are reused, not reallocated).
+    pub fn disturbances(
+        &self,
+        t: f64,
+        y: &[f64],
+        index: usize,
+        forces: &mut Vec<Vector3<f64>>,
+        torques: &mut Vec<Vector3<f64>>,
+    ) {
+        let ephemerides = self.ephemerides(t);
+        let chief = self.state_with(t, y, 0, ephemerides);
+        let state = self.state_with(t, y, index, ephemerides);
+        let relative = SpacecraftTruth::read(y, index).position;
+        forces.clear();
+        forces.extend(self.forces.iter().map(|f| f.differential_perturbation_eci(&chief, &state, &relative)));
+        forces.extend(self.surfaces.iter().map(|w| w.acceleration_eci(&state) - w.acceleration_eci(&chief)));
+        torques.clear();
+        torques.extend(self.torques.iter().map(|m| m.torque_body(&state)));
+        torques.extend(self.surfaces.iter().map(|w| w.wrench_body(&state).1));
     }
 
     fn torque(&self, t: f64, state: &SpacecraftState) -> Result<Vector3<f64>, DerivativeError> {
@@ -236,8 +332,10 @@ impl OdeSystem for FormationDynamics {
     }
 
     fn derivative(&mut self, t: f64, y: &[f64], dydt: &mut [f64]) -> Result<(), DerivativeError> {
-        let chief_state = self.spacecraft_state(t, y, 0);
+        let ephemerides = self.ephemerides(t);
+        let chief_state = self.state_with(t, y, 0, ephemerides);
         let chief_control = self.control_acceleration(&SpacecraftTruth::read(y, 0), 0);
+        let chief_surface = self.surface_wrench(t, &chief_state)?;
         for index in 0..self.bodies.len() {
             let own = SpacecraftTruth::read(y, index);
             if own.mass_kg.is_nan() || own.mass_kg <= 0.0 {
@@ -250,7 +348,7 @@ impl OdeSystem for FormationDynamics {
                     ),
                 });
             }
-            let state = if index == 0 { chief_state } else { self.spacecraft_state(t, y, index) };
+            let state = if index == 0 { chief_state } else { self.state_with(t, y, index, ephemerides) };
             let mut acceleration = Vector3::zeros();
             let mut mass_rate = self.mass_rates[index];
             for force in &self.forces {
@@ -272,8 +370,10 @@ impl OdeSystem for FormationDynamics {
             }
             acceleration +=
                 if index == 0 { chief_control } else { self.control_acceleration(&own, index) - chief_control };
+            let surface = if index == 0 { chief_surface } else { self.surface_wrench(t, &state)? };
+            acceleration += if index == 0 { surface.0 } else { surface.0 - chief_surface.0 };
             let body = &self.bodies[index];
-            let torque = self.torque(t, &state)? + self.wrenches[index][1];
+            let torque = self.torque(t, &state)? + surface.1 + self.wrenches[index][1];
             let omega_dot =
                 angular_acceleration(&body.inertia_body, &body.inertia_inverse, &own.angular_velocity_body, &torque);
             let q_dot = own.attitude.derivative(&own.angular_velocity_body);

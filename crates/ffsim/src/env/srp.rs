@@ -12,9 +12,8 @@
 
 use super::shadow::{shadow, ShadowModel, SUN_RADIUS_M};
 use super::surface::Panel;
-use super::{ForceModel, SpacecraftState, TorqueModel};
+use super::{Needs, SpacecraftState, WrenchModel};
 use crate::astro::constants::R_EARTH;
-use crate::astro::sun::sun_position;
 use nalgebra::Vector3;
 
 /// The solar radiation pressure at 1 AU, N/m².
@@ -39,7 +38,7 @@ impl SolarRadiationPressure {
         let Some(panels) = self.panels.get(state.spacecraft).filter(|p| !p.is_empty()) else {
             return (force, torque);
         };
-        let sun = sun_position(state.tt_seconds_past_j2000);
+        let sun = state.ephemerides.sun_eci;
         let to_sun = sun - state.position_eci;
         let nu = shadow(ShadowModel::Conical, &state.position_eci, &sun, R_EARTH, SUN_RADIUS_M);
         if nu == 0.0 {
@@ -57,24 +56,17 @@ impl SolarRadiationPressure {
     }
 }
 
-impl ForceModel for SolarRadiationPressure {
+impl WrenchModel for SolarRadiationPressure {
     fn name(&self) -> &str {
         "solar radiation pressure (conical shadow)"
     }
 
-    fn acceleration_eci(&self, state: &SpacecraftState) -> Vector3<f64> {
-        let (force, _) = self.wrench_body(state);
-        state.attitude.to_dcm().transpose().apply(&force) / state.mass_kg
-    }
-}
-
-impl TorqueModel for SolarRadiationPressure {
-    fn name(&self) -> &str {
-        "solar radiation pressure"
+    fn wrench_body(&self, state: &SpacecraftState) -> (Vector3<f64>, Vector3<f64>) {
+        SolarRadiationPressure::wrench_body(self, state)
     }
 
-    fn torque_body(&self, state: &SpacecraftState) -> Vector3<f64> {
-        self.wrench_body(state).1
+    fn needs(&self) -> Needs {
+        Needs { sun: true, ..Needs::default() }
     }
 }
 
@@ -95,6 +87,7 @@ mod tests {
             angular_velocity_body: Vector3::zeros(),
             mass_kg: 100.0,
             inertia_body: Matrix3::identity(),
+            ephemerides: crate::env::Ephemerides::at(tt, None, crate::env::Needs { sun: true, ..Default::default() }),
         }
     }
 
@@ -104,7 +97,7 @@ mod tests {
     #[test]
     fn a_sunlit_plate_is_pushed_away_and_the_umbra_stops_it() {
         let tt = 2.0e8;
-        let sun = sun_position(tt);
+        let sun = crate::astro::sun::sun_position(tt);
         let u = sun.normalize();
         let plate = Panel {
             area_m2: 1.0,
@@ -112,6 +105,7 @@ mod tests {
             centroid_body_m: Vector3::new(0.0, 0.3, 0.0),
             specular: 0.0,
             diffuse: 0.0,
+            drag_coefficient: 2.2,
         };
         let srp = SolarRadiationPressure::new(vec![vec![plate], vec![]]);
         let lit = state(u * 7e6, 0, tt);

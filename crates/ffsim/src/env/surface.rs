@@ -16,6 +16,18 @@
 //! ```
 //!
 //! and its torque about the centre of mass c × F.
+//!
+//! The drag force on a panel facing the flow (Vallado, 4th ed., eq. 8-28
+//! applied per facet, the facet model of Basilisk's `facetDragDynamicEffector`;
+//! free-molecular momentum transfer lumped into one coefficient C_D, no lift),
+//! v the spacecraft's velocity relative to the atmosphere, v̂ = v/|v|,
+//! cos θ = n·v̂:
+//!
+//! ```text
+//! F = −½ ρ C_D A cos θ |v|² v̂      (cos θ > 0; nothing on a panel in the wake)
+//! ```
+//!
+//! Both models ignore self-shadowing between panels.
 
 use nalgebra::Vector3;
 
@@ -31,7 +43,12 @@ pub struct Panel {
     /// Specular and diffuse reflectivities (each in [0, 1], sum ≤ 1).
     pub specular: f64,
     pub diffuse: f64,
+    /// Drag coefficient C_D (2.2 is the usual free-molecular value).
+    pub drag_coefficient: f64,
 }
+
+/// The usual drag coefficient of a flat plate in free-molecular flow.
+pub const DEFAULT_DRAG_COEFFICIENT: f64 = 2.2;
 
 impl Panel {
     /// The radiation force on it (body axes, N) from light arriving from
@@ -44,6 +61,21 @@ impl Panel {
         -(toward_sun_body * (1.0 - self.specular)
             + self.normal_body * (2.0 * (self.specular * cos + self.diffuse / 3.0)))
             * (pressure_pa * self.area_m2 * cos)
+    }
+
+    /// The drag force on it (body axes, N) in a flow of density `density`
+    /// (kg/m³) with the spacecraft moving at `relative_velocity_body` (m/s)
+    /// through the atmosphere.
+    pub fn drag_force(&self, relative_velocity_body: &Vector3<f64>, density: f64) -> Vector3<f64> {
+        let speed = relative_velocity_body.norm();
+        if speed == 0.0 {
+            return Vector3::zeros();
+        }
+        let cos = self.normal_body.dot(relative_velocity_body) / speed;
+        if cos <= 0.0 {
+            return Vector3::zeros();
+        }
+        -relative_velocity_body * (0.5 * density * self.drag_coefficient * self.area_m2 * cos * speed)
     }
 }
 
@@ -58,6 +90,7 @@ mod tests {
             centroid_body_m: Vector3::new(0.5, 0.0, 0.0),
             specular,
             diffuse,
+            drag_coefficient: 2.2,
         }
     }
 
@@ -83,5 +116,21 @@ mod tests {
         }
         let behind = Vector3::new(0.0, 0.0, -1.0);
         assert_eq!(plate(0.3, 0.2).radiation_force(&behind, p), Vector3::zeros());
+    }
+
+    /// Hand-computed drag on a 2 m² plate, C_D 2.2, ρ = 1e-12 kg/m³ at
+    /// 7.5 km/s: ½ρC_D A cos θ v² against the flow, nothing from behind.
+    #[test]
+    fn drag_on_a_flat_plate_at_several_incidences() {
+        let (rho, speed) = (1e-12, 7500.0);
+        for theta in [0.0f64, 30.0, 60.0, 89.0] {
+            let t = theta.to_radians();
+            let v = Vector3::new(t.sin(), 0.0, t.cos()) * speed;
+            let f = plate(0.0, 0.0).drag_force(&v, rho);
+            let magnitude = 0.5 * rho * 2.2 * 2.0 * t.cos() * speed * speed;
+            assert!((f + v.normalize() * magnitude).norm() <= 1e-12 * magnitude, "{theta}: {f}");
+        }
+        assert_eq!(plate(0.0, 0.0).drag_force(&Vector3::new(0.0, 0.0, -7500.0), rho), Vector3::zeros());
+        assert_eq!(plate(0.0, 0.0).drag_force(&Vector3::zeros(), rho), Vector3::zeros());
     }
 }

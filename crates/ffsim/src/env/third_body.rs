@@ -23,7 +23,7 @@
 //! 1.32712440018e20 m³/s², μ_Moon = 4.9028e12 m³/s² (DE421's).
 
 use crate::astro::{moon::moon_position, sun::sun_position};
-use crate::env::{ForceModel, SpacecraftState};
+use crate::env::{Ephemerides, ForceModel, Needs, SpacecraftState};
 use nalgebra::Vector3;
 
 /// The Sun's gravitational parameter, m³/s² (IERS 2010, DE421).
@@ -57,6 +57,14 @@ impl ThirdBody {
         }
     }
 
+    /// The body's geocentric position in an evaluation's ephemerides, m.
+    fn from(&self, ephemerides: &Ephemerides) -> Vector3<f64> {
+        match self.body {
+            Body::Sun => ephemerides.sun_eci,
+            Body::Moon => ephemerides.moon_eci,
+        }
+    }
+
     /// The body's geocentric position, m, J2000 axes.
     pub fn position(&self, tt_seconds_past_j2000: f64) -> Vector3<f64> {
         match self.body {
@@ -83,7 +91,11 @@ impl ForceModel for ThirdBody {
     }
 
     fn acceleration_eci(&self, state: &SpacecraftState) -> Vector3<f64> {
-        perturbation(self.mu(), &self.position(state.tt_seconds_past_j2000), &state.position_eci)
+        perturbation(self.mu(), &self.from(&state.ephemerides), &state.position_eci)
+    }
+
+    fn needs(&self) -> Needs {
+        Needs { sun: self.body == Body::Sun, moon: self.body == Body::Moon, ..Needs::default() }
     }
 
     fn differential_acceleration_eci(
@@ -92,7 +104,7 @@ impl ForceModel for ThirdBody {
         _deputy: &SpacecraftState,
         relative_position_eci: &Vector3<f64>,
     ) -> Vector3<f64> {
-        let s = self.position(chief.tt_seconds_past_j2000) - chief.position_eci;
+        let s = self.from(&chief.ephemerides) - chief.position_eci;
         perturbation(self.mu(), &s, relative_position_eci)
     }
 }

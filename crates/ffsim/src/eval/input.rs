@@ -34,6 +34,26 @@ impl Input {
             .ok_or_else(|| format!("\"{key}\": expected a finite number, got {value}"))
     }
 
+    /// An optional finite number (absent: `None`).
+    pub fn optional_number(&self, key: &str) -> Result<Option<f64>, String> {
+        self.used.borrow_mut().insert(key.to_string());
+        if self.object.contains_key(key) {
+            self.number(key).map(Some)
+        } else {
+            Ok(None)
+        }
+    }
+
+    /// A required whole number in `0..=max`.
+    pub fn count(&self, key: &str, max: usize) -> Result<usize, String> {
+        let value = self.get(key)?;
+        value
+            .as_u64()
+            .filter(|&n| n as usize <= max)
+            .map(|n| n as usize)
+            .ok_or_else(|| format!("\"{key}\": expected a whole number from 0 to {max}, got {value}"))
+    }
+
     /// A required array of three finite numbers.
     pub fn vector3(&self, key: &str) -> Result<Vector3<f64>, String> {
         let value = self.get(key)?;

@@ -25,6 +25,7 @@
 //!
 //! Only an I/O error on the streams themselves ends the run early.
 
+mod environment;
 mod input;
 pub mod models;
 

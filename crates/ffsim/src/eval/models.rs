@@ -36,16 +36,20 @@ pub const MODELS: &[(&str, Model)] = &[
     ("sun", sun),
     ("moon", moon),
     ("shadow", shadow),
+    ("gravity", super::environment::gravity),
+    ("earth_rotation", super::environment::earth_rotation),
+    ("density", super::environment::density),
+    ("magnetic", super::environment::magnetic),
 ];
 
 /// The output keys of one model, each number checked finite as it is added.
-struct Output {
+pub(super) struct Output {
     model: &'static str,
     map: Map<String, Value>,
 }
 
 impl Output {
-    fn new(model: &'static str) -> Self {
+    pub(super) fn new(model: &'static str) -> Self {
         Self { model, map: Map::new() }
     }
 
@@ -56,7 +60,7 @@ impl Output {
         }
     }
 
-    fn number(mut self, key: &str, value: f64) -> Result<Self, String> {
+    pub(super) fn number(mut self, key: &str, value: f64) -> Result<Self, String> {
         self.finite(key, &[value])?;
         self.map.insert(key.into(), Value::from(value));
         Ok(self)
@@ -74,21 +78,21 @@ impl Output {
         }
     }
 
-    fn vector(mut self, key: &str, value: &Vector3<f64>) -> Result<Self, String> {
+    pub(super) fn vector(mut self, key: &str, value: &Vector3<f64>) -> Result<Self, String> {
         self.finite(key, value.as_slice())?;
         self.map.insert(key.into(), value.iter().copied().map(Value::from).collect());
         Ok(self)
     }
 
     /// A matrix as an array of rows.
-    fn matrix(mut self, key: &str, value: &DMatrix<f64>) -> Result<Self, String> {
+    pub(super) fn matrix(mut self, key: &str, value: &DMatrix<f64>) -> Result<Self, String> {
         self.finite(key, value.as_slice())?;
         let rows = value.row_iter().map(|row| row.iter().copied().map(Value::from).collect::<Value>()).collect();
         self.map.insert(key.into(), rows);
         Ok(self)
     }
 
-    fn done(self) -> Map<String, Value> {
+    pub(super) fn done(self) -> Map<String, Value> {
         self.map
     }
 }
@@ -156,7 +160,7 @@ fn propagate(input: &Input) -> Result<Map<String, Value>, String> {
 }
 
 /// TT seconds past J2000 of the input's `epoch_utc` (ISO 8601, UTC).
-fn epoch_tt(input: &Input) -> Result<f64, String> {
+pub(super) fn epoch_tt(input: &Input) -> Result<f64, String> {
     let epoch = parse_utc(input.string("epoch_utc")?).map_err(|e| format!("\"epoch_utc\": {e}"))?;
     Ok(tt_seconds_past_j2000(&epoch))
 }

@@ -303,3 +303,75 @@ fn shadow_answers_both_models() {
     assert!(fails(r#"{"model":"shadow","shadow_model":"spherical","r_gcrf":[7e6,0,0],"sun_gcrf":[1.5e11,0,0],"earth_radius":6.4e6,"sun_radius":7e8}"#).contains("expected \"conical\""));
     assert!(fails(r#"{"model":"shadow","shadow_model":"conical","r_gcrf":[1e6,0,0],"sun_gcrf":[1.5e11,0,0],"earth_radius":6.4e6,"sun_radius":7e8}"#).contains("outside both"));
 }
+
+fn fixture(text: &str) -> Value {
+    serde_json::from_str(text).unwrap()
+}
+
+/// The environment models answer their fixtures' first cases through the
+/// eval line format (the models' own tests cover the whole fixtures).
+#[test]
+fn environment_models_answer_their_references() {
+    let g = fixture(include_str!("../../tests/data/gravity_egm96.json"));
+    let case = g["cases"].as_array().unwrap().iter().find(|c| c["degree"] == 20).unwrap();
+    let a = vec3(
+        &ok(json!({"model": "gravity", "field": "egm96", "degree": 20, "order": 20, "r_ecef": case["r_ecef"]}))
+            ["a_ecef"],
+    );
+    let want = vec3(&case["a_ecef"]);
+    let error: f64 = (0..3).map(|i| (a[i] - want[i]).powi(2)).sum::<f64>().sqrt();
+    assert!(error <= 1e-14 * want.iter().map(|x| x * x).sum::<f64>().sqrt(), "{a:?} vs {want:?}");
+
+    let e = fixture(include_str!("../../tests/data/earth_rotation.json"));
+    let case = e["cases"].as_array().unwrap().iter().find(|c| c["xp"] != 0.0).unwrap();
+    let m = ok(json!({"model": "earth_rotation", "epoch_utc": case["epoch_utc"], "ut1_utc": case["ut1_utc"],
+        "xp": case["xp"], "yp": case["yp"]}))["gcrf_to_itrf"]
+        .clone();
+    for i in 0..3 {
+        for j in 0..3 {
+            let (got, want) = (m[i][j].as_f64().unwrap(), case["gcrf_to_itrf"][i][j].as_f64().unwrap());
+            assert!((got - want).abs() < 3e-11, "{i}{j}: {got} vs {want}");
+        }
+    }
+
+    let b = fixture(include_str!("../../tests/data/igrf14.json"));
+    let case = &b["cases"][5];
+    let answer = ok(json!({"model": "magnetic", "field": "igrf14", "epoch_utc": case["epoch_utc"], "r": case["r"],
+        "colatitude": case["colatitude"], "longitude": case["longitude"]}));
+    for key in ["b_r", "b_theta", "b_phi"] {
+        assert!((answer[key].as_f64().unwrap() - case[key].as_f64().unwrap()).abs() < 1e-12, "{key}");
+    }
+
+    let d = fixture(include_str!("../../tests/data/atmosphere.json"));
+    let case = &d["harris_priester"]["cases"][3];
+    let rho = ok(json!({"model": "density", "atmosphere": "harris_priester", "r_ecef": case["r_ecef"],
+        "sun_ecef": case["sun_ecef"], "cosine_exponent": case["cosine_exponent"]}))["rho"]
+        .as_f64()
+        .unwrap();
+    assert!((rho / case["rho"].as_f64().unwrap() - 1.0).abs() < 1e-12);
+    let case = &d["nrlmsise00"]["cases"][7];
+    let rho = ok(json!({"model": "density", "atmosphere": "nrlmsise00", "epoch_utc": case["epoch_utc"],
+        "latitude": case["latitude"], "longitude": case["longitude"], "altitude": case["altitude"],
+        "f107": case["f107"], "f107a": case["f107a"], "ap": case["ap"]}))["rho"]
+        .as_f64()
+        .unwrap();
+    assert!((rho / case["rho"].as_f64().unwrap() - 1.0).abs() < 1e-12, "{rho} vs {}", case["rho"]);
+    let rho = ok(json!({"model": "density", "atmosphere": "exponential", "altitude": 400e3}))["rho"].as_f64().unwrap();
+    assert!((rho / (3.725e-12 * (-(400.0 - 400.0) / 58.515f64).exp()) - 1.0).abs() < 1e-15);
+}
+
+#[test]
+fn environment_models_refuse_bad_input() {
+    assert!(fails(r#"{"model":"gravity","field":"egm2008","degree":2,"order":0,"r_ecef":[7e6,0,0]}"#).contains("field"));
+    assert!(
+        fails(r#"{"model":"gravity","field":"egm96","degree":121,"order":0,"r_ecef":[7e6,0,0]}"#).contains("degree")
+    );
+    assert!(fails(r#"{"model":"gravity","field":"jgm3","degree":4,"order":5,"r_ecef":[7e6,0,0]}"#).contains("order"));
+    assert!(fails(r#"{"model":"gravity","field":"egm96","degree":4,"order":4,"r_ecef":[0,0,0]}"#).contains("r_ecef"));
+    assert!(fails(r#"{"model":"earth_rotation","epoch_utc":"2024-03-20T12:00:00","ut1_utc":3}"#).contains("ut1_utc"));
+    assert!(fails(r#"{"model":"magnetic","field":"igrf14","epoch_utc":"1850-01-01T00:00:00","r":7e6,"colatitude":1,"longitude":0}"#)
+        .contains("1900.0 to 2030.0"));
+    assert!(fails(r#"{"model":"magnetic","field":"igrf14","epoch_utc":"2020-01-01T00:00:00","r":7e6,"colatitude":4,"longitude":0}"#)
+        .contains("colatitude"));
+    assert!(fails(r#"{"model":"density","atmosphere":"jacchia","altitude":4e5}"#).contains("atmosphere"));
+}

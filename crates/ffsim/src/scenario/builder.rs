@@ -150,6 +150,7 @@ impl SpacecraftSection {
             mass_kg,
             inertia_kg_m2: vec![vec![a, 0.0, 0.0], vec![0.0, b, 0.0], vec![0.0, 0.0, c]],
             panels: Vec::new(),
+            residual_dipole_a_m2: None,
         }
     }
 }

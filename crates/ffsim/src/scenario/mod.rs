@@ -15,6 +15,7 @@ pub mod actuators;
 pub mod builder;
 mod checker;
 mod control;
+mod environment;
 mod error;
 pub mod presets;
 pub mod schema;
@@ -75,7 +76,7 @@ pub struct Scenario {
 }
 
 /// The truth's environment models beyond `gravity` (`[environment]`).
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Environment {
     /// The gravity-gradient torque on every spacecraft.
     pub gravity_gradient: bool,
@@ -84,6 +85,32 @@ pub struct Environment {
     pub moon: bool,
     /// Solar radiation pressure on the panels.
     pub srp: bool,
+    /// The Earth's orientation for the Earth-fixed models (`None`: Earth-fixed
+    /// axes taken as the ECI axes, allowed only when no model needs the
+    /// real Earth, i.e. zonal gravity alone).
+    pub earth_rotation: Option<EopSetting>,
+    /// The geomagnetic field acting on the residual dipoles.
+    pub magnetic: Option<crate::env::magnetic::MagneticModel>,
+    /// Drag on the panels, with this atmosphere.
+    pub drag: Option<crate::env::atmosphere::Atmosphere>,
+}
+
+/// Where the Earth orientation parameters come from (`earth_rotation.eop`).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub enum EopSetting {
+    /// UT1 = UTC, no polar motion.
+    #[default]
+    None,
+    /// The shipped daily table.
+    Table,
+    /// Constants.
+    Constant {
+        /// UT1 − UTC, s.
+        ut1_minus_utc_s: f64,
+        /// x_p, y_p, rad.
+        xp_rad: f64,
+        yp_rad: f64,
+    },
 }
 
 /// What stops a run, what it must keep clear of, what it may cost
@@ -116,6 +143,24 @@ pub enum GravityModel {
         /// Highest degree, 2..=6.
         degree: usize,
     },
+    /// A shipped spherical-harmonic field, Earth-fixed.
+    Harmonics {
+        /// Which field.
+        field: crate::env::gravity::gfc::ShippedField,
+        /// Degree and order of the truncation.
+        degree: usize,
+        order: usize,
+    },
+}
+
+impl GravityModel {
+    /// Its gravitational parameter, m³/s².
+    pub fn mu(&self) -> f64 {
+        match self {
+            Self::PointMass | Self::Zonal { .. } => crate::astro::constants::GM_EARTH,
+            Self::Harmonics { field, .. } => field.coefficients().gm,
+        }
+    }
 }
 
 /// Constant properties of a spacecraft.
@@ -127,6 +172,8 @@ pub struct Spacecraft {
     pub inertia_kg_m2: Matrix3<f64>,
     /// The outer surface (none: no surface forces).
     pub panels: Vec<crate::env::surface::Panel>,
+    /// Residual magnetic dipole, body axes, A·m².
+    pub residual_dipole_a_m2: Vector3<f64>,
 }
 
 /// The frame an initial attitude is given against.

@@ -28,11 +28,14 @@ pub enum Preset {
     OrbitalReconfigurationHydrazine,
     /// `leo-trailing-hall.toml`.
     TrailingHall,
+    /// `leo-formation-keeping-feep-environment.toml`: the FEEP mission in the
+    /// full environment.
+    FormationKeepingFeepEnvironment,
 }
 
 impl Preset {
     /// Every shipped scenario.
-    pub const ALL: [Preset; 10] = [
+    pub const ALL: [Preset; 11] = [
         Preset::FormationKeeping,
         Preset::OrbitalReconfiguration,
         Preset::AttitudeReconfiguration,
@@ -43,6 +46,7 @@ impl Preset {
         Preset::FormationKeepingColdGas,
         Preset::OrbitalReconfigurationHydrazine,
         Preset::TrailingHall,
+        Preset::FormationKeepingFeepEnvironment,
     ];
 
     /// Its file name under `scenarios/`.
@@ -58,6 +62,7 @@ impl Preset {
             Self::FormationKeepingColdGas => "leo-formation-keeping-cold-gas.toml",
             Self::OrbitalReconfigurationHydrazine => "leo-orbital-reconfiguration-hydrazine.toml",
             Self::TrailingHall => "leo-trailing-hall.toml",
+            Self::FormationKeepingFeepEnvironment => "leo-formation-keeping-feep-environment.toml",
         }
     }
 
@@ -76,6 +81,9 @@ impl Preset {
                 include_str!("../../../../scenarios/leo-orbital-reconfiguration-hydrazine.toml")
             }
             Self::TrailingHall => include_str!("../../../../scenarios/leo-trailing-hall.toml"),
+            Self::FormationKeepingFeepEnvironment => {
+                include_str!("../../../../scenarios/leo-formation-keeping-feep-environment.toml")
+            }
         }
     }
 

@@ -59,6 +59,94 @@ pub struct EnvironmentSection {
     /// `[environment.srp]`: solar radiation pressure on the panels, with
     /// the Earth's conical shadow.
     pub srp: Option<ModelSwitch>,
+    /// `[environment.earth_rotation]`: the Earth's orientation (GCRF → ITRF,
+    /// IAU 2006/2000A) for the Earth-fixed models; on whenever one needs it.
+    pub earth_rotation: Option<EarthRotationSection>,
+    /// `[environment.magnetic]`: the geomagnetic field and the torque on each
+    /// spacecraft's residual dipole.
+    pub magnetic: Option<MagneticSection>,
+    /// `[environment.drag]`: atmospheric drag on the panels.
+    pub drag: Option<DragSection>,
+}
+
+/// `[environment.earth_rotation]`.
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct EarthRotationSection {
+    /// Earth orientation parameters: `"none"` (default: UT1 = UTC, no polar
+    /// motion), `"table"` (the shipped IERS/CelesTrak daily table) or
+    /// `"constant"` (the three keys below).
+    pub eop: Option<EopKind>,
+    /// UT1 − UTC, s (with `eop = "constant"`).
+    pub ut1_utc_s: Option<f64>,
+    /// Polar motion x_p, y_p, arcsec (with `eop = "constant"`).
+    pub xp_arcsec: Option<f64>,
+    pub yp_arcsec: Option<f64>,
+}
+
+/// `earth_rotation.eop`.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum EopKind {
+    #[default]
+    None,
+    Table,
+    Constant,
+}
+
+/// `[environment.magnetic]`.
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct MagneticSection {
+    /// On (default, once the table is given) or off.
+    pub enabled: Option<bool>,
+    /// `"igrf14"` (default) or `"dipole"` (IGRF-14's tilted dipole).
+    pub model: Option<MagneticModelName>,
+}
+
+/// `magnetic.model`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MagneticModelName {
+    Igrf14,
+    Dipole,
+}
+
+/// `[environment.drag]`.
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct DragSection {
+    /// On (default, once the table is given) or off.
+    pub enabled: Option<bool>,
+    /// `"exponential"`, `"harris_priester"` (default) or `"nrlmsise00"`.
+    pub atmosphere: Option<AtmosphereName>,
+    /// Harris–Priester cosine exponent (default 4; 2 for low, 6 for polar orbits).
+    pub cosine_exponent: Option<f64>,
+    /// NRLMSISE-00 solar and geomagnetic activity: `"constant"` (default,
+    /// the three keys below) or `"table"` (the shipped daily space weather).
+    pub space_weather: Option<SpaceWeatherKind>,
+    /// F10.7 of the previous day, 81-day mean F10.7 (sfu), daily Ap.
+    pub f107: Option<f64>,
+    pub f107a: Option<f64>,
+    pub ap: Option<f64>,
+}
+
+/// `drag.atmosphere`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AtmosphereName {
+    Exponential,
+    HarrisPriester,
+    Nrlmsise00,
+}
+
+/// `drag.space_weather`.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SpaceWeatherKind {
+    #[default]
+    Constant,
+    Table,
 }
 
 /// `[environment.third_body]`.
@@ -134,8 +222,21 @@ pub struct GravitySection {
     /// Which model.
     #[serde(default)]
     pub model: GravityKind,
-    /// Highest zonal degree for `zonal` (2..=6, default 6).
+    /// Highest degree: for `zonal` 2..=6 (default 6); for
+    /// `spherical_harmonics` 2..=the field's maximum (required).
     pub degree: Option<usize>,
+    /// Highest order for `spherical_harmonics` (default: the degree).
+    pub order: Option<usize>,
+    /// The field for `spherical_harmonics`: `"egm96"` (default, to 120) or `"jgm3"` (to 70).
+    pub field: Option<GravityFieldName>,
+}
+
+/// `gravity.field`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum GravityFieldName {
+    Egm96,
+    Jgm3,
 }
 
 /// `gravity.model`.
@@ -149,6 +250,8 @@ pub enum GravityKind {
     /// Point mass + J2..J`degree`.
     #[default]
     Zonal,
+    /// A full spherical-harmonic field (`field`, `degree`, `order`), Earth-fixed.
+    SphericalHarmonics,
 }
 
 /// `[integrator]`.
@@ -234,6 +337,9 @@ pub struct SpacecraftSection {
     /// surface forces of `[environment]`; none: no surface).
     #[serde(default, rename = "panel", skip_serializing_if = "Vec::is_empty")]
     pub panels: Vec<PanelSection>,
+    /// Residual magnetic dipole, body axes, A·m² (default 0; for
+    /// `[environment.magnetic]`).
+    pub residual_dipole_a_m2: Option<Vec<f64>>,
 }
 
 /// `[[*.spacecraft.panel]]`.
@@ -249,6 +355,8 @@ pub struct PanelSection {
     /// Specular and diffuse reflectivities (default 0, 0: black).
     pub specular: Option<f64>,
     pub diffuse: Option<f64>,
+    /// Drag coefficient C_D of the panel (default 2.2).
+    pub drag_coefficient: Option<f64>,
 }
 
 /// `[*.attitude]`.

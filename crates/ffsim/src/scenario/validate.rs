@@ -4,12 +4,10 @@
 
 use super::checker::Checker;
 use super::schema::{
-    AttitudeReferenceKind, AttitudeSection, BodyName, EnvironmentSection, GravityKind, IntegratorSection, MethodKind,
-    OrbitSection, SafetySection, ScenarioFile, SpacecraftSection,
+    AttitudeReferenceKind, AttitudeSection, IntegratorSection, MethodKind, OrbitSection, SafetySection, ScenarioFile,
+    SpacecraftSection,
 };
-use super::{
-    AttitudeReference, Chief, Deputy, GravityModel, InitialAttitude, Safety, Scenario, ScenarioError, Spacecraft,
-};
+use super::{AttitudeReference, Chief, Deputy, InitialAttitude, Safety, Scenario, ScenarioError, Spacecraft};
 use crate::astro::constants::{GM_EARTH, R_EARTH};
 use crate::astro::elements::ClassicalElements;
 use crate::astro::ellipsoid::radial_height;
@@ -17,8 +15,11 @@ use crate::astro::hill::HillFrame;
 use crate::astro::rotation::Mrp;
 use crate::astro::time::parse_utc;
 use crate::dynamics::integrator::{Method, Tolerances};
-use crate::env::gravity::MAX_ZONAL_DEGREE;
-use crate::env::surface::Panel;
+use crate::env::surface::{Panel, DEFAULT_DRAG_COEFFICIENT};
+
+/// The largest residual dipole accepted, A·m² (a magnetorquer's full dipole
+/// is a few hundred).
+const MAX_RESIDUAL_DIPOLE_A_M2: f64 = 1000.0;
 use nalgebra::Vector3;
 
 /// Default relative tolerance of the adaptive integrators.
@@ -78,7 +79,7 @@ pub fn validate(file: ScenarioFile, source: &str) -> Result<Scenario, ScenarioEr
             ),
         ));
     }
-    let gravity = gravity(&c, file.gravity.model, file.gravity.degree)?;
+    let gravity = super::environment::gravity(&c, &file.gravity)?;
     let integrator = integrator(&c, &file.integrator)?;
     let fixed = match &integrator {
         Method::Rk4 { step } => Some(("integrator.step_s", *step)),
@@ -227,12 +228,22 @@ pub fn validate(file: ScenarioFile, source: &str) -> Result<Scenario, ScenarioEr
         }
     }
 
-    let environment = environment(&c, &file.environment)?;
-    if environment.srp && chief.spacecraft.panels.is_empty() && deputies.iter().all(|d| d.spacecraft.panels.is_empty())
-    {
+    let environment = super::environment::environment(&c, &file.environment, gravity, &epoch, duration_s)?;
+    let spacecraft: Vec<&Spacecraft> =
+        std::iter::once(&chief.spacecraft).chain(deputies.iter().map(|d| &d.spacecraft)).collect();
+    let no_surface = spacecraft.iter().all(|s| s.panels.is_empty());
+    for (on, key) in [(environment.srp, "environment.srp"), (environment.drag.is_some(), "environment.drag")] {
+        if on && no_surface {
+            return Err(c.error(
+                key,
+                "no spacecraft has a surface: give [[chief.spacecraft.panel]] or [[deputy.spacecraft.panel]] tables",
+            ));
+        }
+    }
+    if environment.magnetic.is_some() && spacecraft.iter().all(|s| s.residual_dipole_a_m2 == Vector3::zeros()) {
         return Err(c.error(
-            "environment.srp",
-            "no spacecraft has a surface: give [[chief.spacecraft.panel]] or [[deputy.spacecraft.panel]] tables",
+            "environment.magnetic",
+            "no spacecraft has a residual dipole: give chief.spacecraft.residual_dipole_a_m2 or a deputy's (A·m²)",
         ));
     }
     Ok(Scenario {
@@ -248,33 +259,6 @@ pub fn validate(file: ScenarioFile, source: &str) -> Result<Scenario, ScenarioEr
         control_period_s,
         safety,
         environment,
-    })
-}
-
-/// `[environment]`: each model off unless its table is given.
-fn environment(c: &Checker, e: &EnvironmentSection) -> Result<super::Environment, ScenarioError> {
-    let (mut sun, mut moon) = (false, false);
-    if let Some(t) = e.third_body.as_ref().filter(|t| t.enabled.unwrap_or(true)) {
-        let bodies = t.bodies.clone().unwrap_or_else(|| vec![BodyName::Sun, BodyName::Moon]);
-        if bodies.is_empty() {
-            return Err(c.error(
-                "environment.third_body.bodies",
-                "empty: list \"sun\", \"moon\" or both, or set enabled = false",
-            ));
-        }
-        for (i, b) in bodies.iter().enumerate() {
-            let flag = if *b == BodyName::Sun { &mut sun } else { &mut moon };
-            if *flag {
-                return Err(c.error(&format!("environment.third_body.bodies[{i}]"), format!("{b:?} is listed twice")));
-            }
-            *flag = true;
-        }
-    }
-    Ok(super::Environment {
-        gravity_gradient: e.gravity_gradient.as_ref().is_some_and(|m| m.enabled.unwrap_or(true)),
-        sun,
-        moon,
-        srp: e.srp.as_ref().is_some_and(|m| m.enabled.unwrap_or(true)),
     })
 }
 
@@ -321,21 +305,6 @@ fn safety(c: &Checker, s: &SafetySection) -> Result<Safety, ScenarioError> {
         max_ticks: count("max_ticks", s.max_ticks, DEFAULT_MAX_TICKS)?,
         max_wall_s: s.max_wall_s.map(|v| c.positive(&key("max_wall_s"), v, "a time in s")).transpose()?,
     })
-}
-
-fn gravity(c: &Checker, model: GravityKind, degree: Option<usize>) -> Result<GravityModel, ScenarioError> {
-    match (model, degree) {
-        (GravityKind::PointMass, None) => Ok(GravityModel::PointMass),
-        (GravityKind::J2, None) => Ok(GravityModel::Zonal { degree: 2 }),
-        (GravityKind::Zonal, None) => Ok(GravityModel::Zonal { degree: MAX_ZONAL_DEGREE }),
-        (GravityKind::Zonal, Some(d)) if (2..=MAX_ZONAL_DEGREE).contains(&d) => Ok(GravityModel::Zonal { degree: d }),
-        (GravityKind::Zonal, Some(d)) => {
-            Err(c.error("gravity.degree", format!("got {d}, expected a zonal degree from 2 to {MAX_ZONAL_DEGREE}")))
-        }
-        (_, Some(d)) => {
-            Err(c.error("gravity.degree", format!("got {d}, but `degree` applies only to model = \"zonal\"")))
-        }
-    }
 }
 
 /// An integration step of at least [`MIN_STEP_S`].
@@ -468,6 +437,13 @@ fn spacecraft(c: &Checker, key: &str, s: &SpacecraftSection) -> Result<Spacecraf
             ));
         }
         let centroid = c.vector_or_zero(&k("centroid_body_m"), p.centroid_body_m.as_ref())?;
+        let drag_coefficient = c.within(
+            &k("drag_coefficient"),
+            p.drag_coefficient.unwrap_or(DEFAULT_DRAG_COEFFICIENT),
+            0.0,
+            10.0,
+            "a drag coefficient",
+        )?;
         if centroid.norm() > MAX_PANEL_DISTANCE_M {
             return Err(c.error(
                 &k("centroid_body_m"),
@@ -480,9 +456,21 @@ fn spacecraft(c: &Checker, key: &str, s: &SpacecraftSection) -> Result<Spacecraf
             centroid_body_m: centroid,
             specular,
             diffuse,
+            drag_coefficient,
         });
     }
-    Ok(Spacecraft { mass_kg, inertia_kg_m2, panels })
+    let residual_dipole_a_m2 =
+        c.vector_or_zero(&format!("{key}.residual_dipole_a_m2"), s.residual_dipole_a_m2.as_ref())?;
+    if residual_dipole_a_m2.norm() > MAX_RESIDUAL_DIPOLE_A_M2 {
+        return Err(c.error(
+            &format!("{key}.residual_dipole_a_m2"),
+            format!(
+                "{:.3} A·m², expected at most {MAX_RESIDUAL_DIPOLE_A_M2} A·m² (a residual dipole is 0.01–10 A·m²)",
+                residual_dipole_a_m2.norm()
+            ),
+        ));
+    }
+    Ok(Spacecraft { mass_kg, inertia_kg_m2, panels, residual_dipole_a_m2 })
 }
 
 /// A panel area, m², in (0, [`MAX_PANEL_AREA_M2`]].

@@ -15,6 +15,7 @@
 //!   and how it is written (the summary built by `report`).
 
 mod closest;
+mod disturbances;
 pub mod metrics;
 pub mod output;
 pub mod preflight;
@@ -54,6 +55,10 @@ pub enum SimError {
     /// bandwidth of a loop, the keep-out of a target path): file and key.
     #[error(transparent)]
     Scenario(#[from] ScenarioError),
+    /// An environment model cannot be built for this run (a scenario edited
+    /// in code after validation: a date outside a data table).
+    #[error("{source_name}: environment: {detail}")]
+    Environment { source_name: String, detail: String },
     /// The chief's initial state cannot be formed.
     #[error("{source_name}: chief.orbit: {detail}")]
     ChiefOrbit { source_name: String, detail: String },

@@ -41,7 +41,7 @@
 //!   shape by parts in 10³ over a day): an estimate, documented.
 
 use super::closest::{hermite, PathSample, EIGHTHS};
-use super::setup::{build, gravity_model};
+use super::setup::build;
 use super::SimError;
 use crate::actuators::thrusters::{ThrusterSet, Thrusters};
 use crate::astro::constants::R_EARTH;
@@ -335,10 +335,14 @@ fn sample_times(step: f64, end: f64, mut events: Vec<f64>) -> impl Iterator<Item
 /// hardware's actuation.
 fn truth_twin(scenario: &Scenario, deputy: &Deputy, config: &FlightSoftwareConfig) -> FlightSoftwareConfig {
     let mut twin = config.clone();
-    twin.constants.mu_m3_s2 = gravity_model(scenario.gravity).mu();
+    twin.constants.mu_m3_s2 = scenario.gravity.mu();
     twin.constants.gravity = match scenario.gravity {
         GravityModel::PointMass => ChiefGravity::Keplerian,
         GravityModel::Zonal { .. } => ChiefGravity::J2 { j2: EGM96_ZONALS[0], radius: R_EARTH },
+        GravityModel::Harmonics { field, .. } => {
+            let c = field.coefficients();
+            ChiefGravity::J2 { j2: -c.c(2, 0) * 5f64.sqrt(), radius: c.radius }
+        }
     };
     twin.constants.mass_kg = deputy.spacecraft.mass_kg;
     twin.constants.inertia_kg_m2 = deputy.spacecraft.inertia_kg_m2;

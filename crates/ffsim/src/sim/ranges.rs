@@ -2,7 +2,7 @@
 //! last rows (for the summary).
 
 use super::snapshot::Snapshot;
-use super::summary::{ControlSummary, DeputySummary};
+use super::summary::{ControlSummary, DeputySummary, DisturbanceSummary};
 
 /// Range statistics over the recorded rows.
 #[derive(Debug, Default)]
@@ -31,7 +31,13 @@ impl RangeTracker {
         self.last = Some(snapshot);
     }
 
-    pub(super) fn deputy(&self, index: usize, name: String, control: Option<ControlSummary>) -> DeputySummary {
+    pub(super) fn deputy(
+        &self,
+        index: usize,
+        name: String,
+        control: Option<ControlSummary>,
+        disturbances: DisturbanceSummary,
+    ) -> DeputySummary {
         let pick = |s: &Option<Snapshot>| s.as_ref().map(|s| s.deputies[index]);
         let (first, last) = (pick(&self.first), pick(&self.last));
         DeputySummary {
@@ -43,6 +49,7 @@ impl RangeTracker {
             final_position_hill_m: last.map_or([f64::NAN; 3], |d| d.position_hill.into()),
             final_velocity_hill_m_s: last.map_or([f64::NAN; 3], |d| d.velocity_hill.into()),
             control,
+            disturbances,
         }
     }
 }

@@ -44,7 +44,8 @@ pub(super) fn summarise(scenario: &Scenario, sim: &Simulation, outcome: &Outcome
             }
             control_summary(d, &deputy.actuators)
         });
-        let mut summary = tracker.deputy(i, deputy.name.clone(), control);
+        let disturbances = outcome.disturbances.summary(&sim.dynamics, i);
+        let mut summary = tracker.deputy(i, deputy.name.clone(), control, disturbances);
         summary.min_range_m = summary.min_range_m.min(sim.safety.min_range(0, i + 1));
         deputies.push(summary);
     }

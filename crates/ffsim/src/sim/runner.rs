@@ -20,6 +20,7 @@
 //! failure, a divergence, a failed gain update when the scenario says so,
 //! an interrupt (Ctrl-C: the flag of [`RunOptions`]) or `safety.max_wall_s`.
 
+use super::disturbances::DisturbanceTracker;
 use super::metrics::ControlMetrics;
 use super::preflight::{LoopCheck, Preflight};
 use super::ranges::RangeTracker;
@@ -403,6 +404,7 @@ impl Simulation {
 #[derive(Debug)]
 pub(super) struct Outcome {
     pub(super) tracker: RangeTracker,
+    pub(super) disturbances: DisturbanceTracker,
     pub(super) rows: usize,
     pub(super) stop: Option<StopReason>,
 }
@@ -424,6 +426,7 @@ pub(super) fn run_loop(
         deadline,
     });
     let mut tracker = RangeTracker::default();
+    let mut disturbances = DisturbanceTracker::default();
     let mut stop: Option<StopReason> = None;
     let mut rows = 0;
     let mut last_row_s = f64::NAN;
@@ -472,6 +475,7 @@ pub(super) fn run_loop(
                     rows += 1;
                     last_row_s = sim.t;
                     tracker.update(snapshot);
+                    disturbances.record(&sim.dynamics, sim.t, &sim.y);
                 }
                 Err(source) => {
                     stop = Some(StopReason::Output { time_s: sim.t, source });
@@ -504,5 +508,5 @@ pub(super) fn run_loop(
             tracker.update(snapshot);
         }
     }
-    Ok(Outcome { tracker, rows, stop })
+    Ok(Outcome { tracker, disturbances, rows, stop })
 }

@@ -9,36 +9,82 @@
 //!   `ω_BN = ω_BR + [BN] ω_HN`.
 
 use super::SimError;
+use crate::astro::earth_orientation::eop::EopTable;
+use crate::astro::earth_orientation::{EarthOrientation, EopSource};
 use crate::astro::hill::HillFrame;
 use crate::astro::rotation::{Dcm, Quaternion};
 use crate::dynamics::formation::{FormationDynamics, SpacecraftBody, SpacecraftTruth, STATE_SIZE};
+use crate::env::drag::Drag;
 use crate::env::gravity::Gravity;
 use crate::env::srp::SolarRadiationPressure;
 use crate::env::third_body::{Body, ThirdBody};
-use crate::env::torque::GravityGradient;
-use crate::env::{ForceModel, TorqueModel};
-use crate::scenario::{AttitudeReference, GravityModel, InitialAttitude, Scenario, Spacecraft};
+use crate::env::torque::{GravityGradient, MagneticTorque};
+use crate::env::{Ephemerides, ForceModel, TorqueModel};
+use crate::scenario::{AttitudeReference, EopSetting, GravityModel, InitialAttitude, Scenario, Spacecraft};
 use nalgebra::Vector3;
+use std::sync::Arc;
 
-/// The gravity force model a scenario asks for.
-/// (A scenario edited in code after validation can hold a degree out of
-/// range: point mass plus the nearest available degree, 2..=6.)
-pub fn gravity_model(model: GravityModel) -> Gravity {
-    match model {
-        GravityModel::PointMass => Gravity::point_mass(crate::astro::constants::GM_EARTH),
-        GravityModel::Zonal { degree } => {
-            let degree = degree.clamp(2, crate::env::gravity::MAX_ZONAL_DEGREE);
-            Gravity::egm96_zonal(degree).unwrap_or_else(|| Gravity::point_mass(crate::astro::constants::GM_EARTH))
+/// The Earth's orientation a scenario's truth uses (`None`: Earth-fixed
+/// axes taken as the ECI axes, only for zonal gravity alone).
+pub fn earth_orientation(scenario: &Scenario) -> Result<Option<Arc<EarthOrientation>>, SimError> {
+    let Some(setting) = scenario.environment.earth_rotation else { return Ok(None) };
+    let source = match setting {
+        EopSetting::None => EopSource::ZERO,
+        EopSetting::Table => EopSource::Table(EopTable::shipped()),
+        EopSetting::Constant { ut1_minus_utc_s, xp_rad, yp_rad } => {
+            EopSource::Constant { ut1_minus_utc_s, xp_rad, yp_rad }
         }
-    }
+    };
+    let start = crate::astro::time::tt_seconds_past_j2000(&scenario.epoch);
+    EarthOrientation::for_run(start, scenario.duration_s, source)
+        .map(|e| Some(Arc::new(e)))
+        .map_err(|e| SimError::Environment { source_name: scenario.source.clone(), detail: e.to_string() })
+}
+
+/// The gravity force model a scenario asks for. (A scenario edited in code
+/// after validation can hold a degree out of range: point mass plus the
+/// nearest available zonal degree, 2..=6; a harmonic degree beyond the
+/// field is an error.) A zonal field rotates with the Earth when the run
+/// has an Earth orientation.
+pub fn gravity_model(scenario: &Scenario, rotating: bool) -> Result<Gravity, SimError> {
+    let zonal = |degree: usize| {
+        let degree = degree.clamp(2, crate::env::gravity::MAX_ZONAL_DEGREE);
+        let g = Gravity::egm96_zonal(degree).unwrap_or_else(|| Gravity::point_mass(crate::astro::constants::GM_EARTH));
+        if rotating {
+            g.rotating()
+        } else {
+            g
+        }
+    };
+    Ok(match scenario.gravity {
+        GravityModel::PointMass => Gravity::point_mass(crate::astro::constants::GM_EARTH),
+        GravityModel::Zonal { degree } => zonal(degree),
+        GravityModel::Harmonics { field, degree, order } => Gravity::spherical_harmonics(field, degree, order)
+            .map_err(|e| SimError::Environment {
+                source_name: scenario.source.clone(),
+                detail: format!("gravity: {e}"),
+            })?,
+    })
 }
 
 /// The truth model and the flat initial state of a scenario.
 pub fn build(scenario: &Scenario) -> Result<(FormationDynamics, Vec<f64>), SimError> {
-    let gravity = gravity_model(scenario.gravity);
+    let mut earth = earth_orientation(scenario)?;
+    let gravity = gravity_model(scenario, earth.is_some())?;
+    if earth.is_none() && gravity.needs().earth {
+        // A harmonic field on a scenario edited in code without an Earth
+        // orientation: the zero-EOP one of the run.
+        let start = crate::astro::time::tt_seconds_past_j2000(&scenario.epoch);
+        earth = Some(Arc::new(
+            EarthOrientation::for_run(start, scenario.duration_s, EopSource::ZERO)
+                .map_err(|e| SimError::Environment { source_name: scenario.source.clone(), detail: e.to_string() })?,
+        ));
+    }
     let orbit_error = |detail: String| SimError::ChiefOrbit { source_name: scenario.source.clone(), detail };
     let (r, v) = scenario.chief.elements.to_cartesian(gravity.mu()).map_err(|e| orbit_error(e.to_string()))?;
-    let acceleration = gravity.acceleration_at(&r);
+    let epoch_tt = crate::astro::time::tt_seconds_past_j2000(&scenario.epoch);
+    let ephemerides = Ephemerides::at(epoch_tt, earth.as_deref(), gravity.needs());
+    let acceleration = gravity.acceleration_at(&r, &ephemerides);
     let hill = HillFrame::new(&r, &v, &acceleration, &Vector3::zeros()).ok_or_else(|| {
         orbit_error(format!("the initial state r = {r:?} m, v = {v:?} m/s has no Hill frame (r × v = 0)"))
     })?;
@@ -54,31 +100,45 @@ pub fn build(scenario: &Scenario) -> Result<(FormationDynamics, Vec<f64>), SimEr
     for (index, t) in truths.iter().enumerate() {
         t.write(&mut y, index);
     }
-    let epoch_tt = crate::astro::time::tt_seconds_past_j2000(&scenario.epoch);
     let mut torques: Vec<Box<dyn TorqueModel>> = Vec::new();
     if scenario.environment.gravity_gradient {
         torques.push(Box::new(GravityGradient::new(gravity.mu())));
     }
-    let srp = scenario.environment.srp.then(|| {
-        let panels = std::iter::once(&scenario.chief.spacecraft)
-            .chain(scenario.deputies.iter().map(|d| &d.spacecraft))
-            .map(|s| s.panels.clone())
-            .collect();
-        SolarRadiationPressure::new(panels)
-    });
-    if let Some(srp) = &srp {
-        torques.push(Box::new(srp.clone()));
+    let spacecraft: Vec<&Spacecraft> =
+        std::iter::once(&scenario.chief.spacecraft).chain(scenario.deputies.iter().map(|d| &d.spacecraft)).collect();
+    let panels: Vec<Vec<_>> = spacecraft.iter().map(|s| s.panels.clone()).collect();
+    let srp = scenario.environment.srp.then(|| SolarRadiationPressure::new(panels.clone()));
+    if let Some(model) = scenario.environment.magnetic {
+        let dipoles = spacecraft.iter().map(|s| s.residual_dipole_a_m2).collect();
+        torques.push(Box::new(MagneticTorque::new(model, dipoles)));
     }
+    let drag = scenario.environment.drag.map(|atmosphere| Drag::new(atmosphere, panels));
+
     let mut forces: Vec<Box<dyn ForceModel>> = vec![Box::new(gravity)];
     for (on, body) in [(scenario.environment.sun, Body::Sun), (scenario.environment.moon, Body::Moon)] {
         if on {
             forces.push(Box::new(ThirdBody::new(body)));
         }
     }
+    let mut dynamics = FormationDynamics::new(bodies, forces, torques, epoch_tt);
     if let Some(srp) = srp {
-        forces.push(Box::new(srp));
+        dynamics.add_wrench_model(Box::new(srp));
     }
-    Ok((FormationDynamics::new(bodies, forces, torques, epoch_tt), y))
+    if let Some(drag) = drag {
+        dynamics.add_wrench_model(Box::new(drag));
+    }
+    let needs_earth = dynamics.needs().earth;
+    let dynamics = match earth {
+        Some(earth) => dynamics.with_earth_orientation(earth),
+        None if needs_earth => {
+            return Err(SimError::Environment {
+                source_name: scenario.source.clone(),
+                detail: "an Earth-fixed model (drag, magnetic) without environment.earth_rotation".to_string(),
+            })
+        }
+        None => dynamics,
+    };
+    Ok((dynamics, y))
 }
 
 fn body(name: &str, spacecraft: &Spacecraft) -> Result<SpacecraftBody, SimError> {

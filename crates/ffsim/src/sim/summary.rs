@@ -88,6 +88,29 @@ pub struct DeputySummary {
     pub final_velocity_hill_m_s: [f64; 3],
     /// Control performance, for a controlled deputy.
     pub control: Option<ControlSummary>,
+    /// Each environment model's share of its relative acceleration and of
+    /// its torque over the output rows.
+    pub disturbances: DisturbanceSummary,
+}
+
+/// Each model's differential acceleration (deputy − chief) and torque on a
+/// deputy, over the output rows.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DisturbanceSummary {
+    /// Rows sampled.
+    pub samples: usize,
+    /// Per force model: |a(deputy) − a(chief)|, m/s².
+    pub accelerations_m_s2: Vec<ModelDisturbance>,
+    /// Per torque model: |τ| on the deputy, N·m.
+    pub torques_n_m: Vec<ModelDisturbance>,
+}
+
+/// RMS and maximum of one model's contribution.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ModelDisturbance {
+    pub model: String,
+    pub rms: f64,
+    pub max: f64,
 }
 
 /// The fastest closed-loop modes at the initial state, against the tick:
@@ -282,8 +305,36 @@ impl RunSummary {
         if !controlled.is_empty() {
             text.push_str(&control_table(&controlled));
         }
+        text.push_str(&disturbance_table(&self.deputies));
         text
     }
+}
+
+/// Each environment model's share of each deputy's relative acceleration
+/// and torque (nothing when the truth has only central gravity).
+fn disturbance_table(deputies: &[DeputySummary]) -> String {
+    let mut text = String::new();
+    for d in deputies {
+        let dist = &d.disturbances;
+        let interesting = dist.accelerations_m_s2.iter().chain(&dist.torques_n_m).any(|m| m.max > 0.0);
+        if dist.samples == 0 || !interesting {
+            continue;
+        }
+        if text.is_empty() {
+            text.push_str(
+                "\n  disturbances (deputy − chief acceleration; torque on the deputy), over the output rows:\n",
+            );
+        }
+        for (m, unit) in
+            dist.accelerations_m_s2.iter().map(|m| (m, "m/s²")).chain(dist.torques_n_m.iter().map(|m| (m, "N·m")))
+        {
+            text.push_str(&format!(
+                "  {:<14} {:<44} RMS {:>10.3e} {unit:<5} max {:>10.3e}\n",
+                d.name, m.model, m.rms, m.max
+            ));
+        }
+    }
+    text
 }
 
 /// The performance table of the controlled deputies.

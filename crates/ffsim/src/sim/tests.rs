@@ -33,7 +33,7 @@ fn scenario(edit: impl FnOnce(&mut ScenarioFile)) -> Scenario {
         ChiefSection::new(orbit, SpacecraftSection::new(100.0, [10.0, 12.0, 14.0])),
     )
     .name("unit")
-    .gravity(GravitySection { model: GravityKind::PointMass, degree: None })
+    .gravity(GravitySection { model: GravityKind::PointMass, degree: None, order: None, field: None })
     .deputy(deputy)
     .edit(edit)
     .build()

@@ -34,12 +34,12 @@ pub fn preset_file(preset: Preset, edit: impl FnOnce(&mut ScenarioFile)) -> Scen
 
 /// Point-mass gravity in the truth.
 pub fn point_mass(f: &mut ScenarioFile) {
-    f.gravity = GravitySection { model: GravityKind::PointMass, degree: None };
+    f.gravity = GravitySection { model: GravityKind::PointMass, degree: None, order: None, field: None };
 }
 
 /// Zonal J2..J6 in the truth.
 pub fn zonal(f: &mut ScenarioFile) {
-    f.gravity = GravitySection { model: GravityKind::Zonal, degree: Some(6) };
+    f.gravity = GravitySection { model: GravityKind::Zonal, degree: Some(6), order: None, field: None };
 }
 
 /// Deputy `k`'s control section.

@@ -113,6 +113,7 @@ mod tests {
             angular_velocity_body: Vector3::zeros(),
             mass_kg: total,
             inertia_body: inertia,
+            ephemerides: crate::env::Ephemerides::NONE,
         };
         let got = gg.torque_body(&state);
         // The next term of the expansion is a few ρ/R of the first.

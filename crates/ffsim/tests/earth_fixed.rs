@@ -1,0 +1,205 @@
+//! The Earth-fixed models in the truth (issue #12): spherical-harmonic
+//! gravity on a rotating Earth, drag with the co-rotating atmosphere, the
+//! magnetic torque. RK4 keeps its fourth order with tesseral terms (its
+//! stages see the Earth's orientation at their own times); each model off
+//! contributes nothing; a deputy with another ballistic coefficient pays the
+//! differential drag in Δv.
+
+mod common;
+
+use ffsim::scenario::builder::ScenarioBuilder;
+use ffsim::scenario::presets::Preset;
+use ffsim::scenario::schema::{
+    ChiefSection, DragSection, EarthRotationSection, EopKind, GravityFieldName, GravityKind, GravitySection,
+    IntegratorSection, MagneticSection, MethodKind, OrbitSection, PanelSection, ScenarioFile, SpacecraftSection,
+};
+use ffsim::sim::run;
+use nalgebra::Vector3;
+
+fn harmonics(degree: usize) -> GravitySection {
+    GravitySection {
+        model: GravityKind::SphericalHarmonics,
+        degree: Some(degree),
+        order: None,
+        field: Some(GravityFieldName::Egm96),
+    }
+}
+
+/// A lone chief in a 500 km, 51.6° orbit (e = 0.01) under EGM96 20×20, RK4
+/// at `step_s`, for `duration_s`: its final ECI position.
+fn chief_after(step_s: f64, duration_s: f64) -> Vector3<f64> {
+    let mut orbit = OrbitSection::circular(6878.137, 51.6);
+    orbit.eccentricity = Some(0.01);
+    orbit.raan_deg = 40.0;
+    let chief = ChiefSection::new(orbit, SpacecraftSection::new(100.0, [10.0, 12.0, 14.0]));
+    let s = ScenarioBuilder::new("2024-03-20T00:00:00", duration_s, duration_s, chief)
+        .gravity(harmonics(20))
+        .integrator(IntegratorSection { method: MethodKind::Rk4, step_s: Some(step_s), ..Default::default() })
+        .edit(|f| {
+            f.environment.earth_rotation =
+                Some(EarthRotationSection { eop: Some(EopKind::Table), ..Default::default() })
+        })
+        .build()
+        .unwrap();
+    let mut last = None;
+    run(&s, |r| {
+        last = Some(r.chief_position_eci);
+        Ok(())
+    })
+    .unwrap();
+    last.unwrap()
+}
+
+/// Halving RK4's step divides its error by 2⁴ = 16 with tesserals and a
+/// rotating Earth (Basilisk's drops to 2: its Earth rotates once per step).
+/// Over one orbit (5 700 s) with steps of 30, 15 and 7.5 s against 1.875 s,
+/// the successive error ratios are 16 ± 10 % (at 60 s the h⁵ terms still
+/// add 15 %).
+#[test]
+fn rk4_stays_fourth_order_with_tesserals_on_a_rotating_earth() {
+    let duration = 5_700.0;
+    let reference = chief_after(1.875, duration);
+    let errors: Vec<f64> = [30.0, 15.0, 7.5].iter().map(|&h| (chief_after(h, duration) - reference).norm()).collect();
+    for pair in errors.windows(2) {
+        let ratio = pair[0] / pair[1];
+        assert!((ratio / 16.0 - 1.0).abs() < 0.1, "errors {errors:?}: ratio {ratio}");
+    }
+    eprintln!("RK4 errors at 30, 15, 7.5 s: {errors:?} m");
+    assert!(errors[2] > 1e-3, "the 7.5 s error is above round-off: {errors:?}");
+}
+
+fn rows(
+    edit: impl FnOnce(&mut ScenarioFile),
+) -> (Vec<ffsim::sim::snapshot::Snapshot>, ffsim::sim::summary::RunSummary) {
+    let s = common::preset(Preset::FormationKeeping, |f| {
+        f.duration_s = 300.0;
+        edit(f);
+    });
+    let mut out = Vec::new();
+    let summary = run(&s, |r| {
+        out.push(r.clone());
+        Ok(())
+    })
+    .unwrap();
+    (out, summary)
+}
+
+fn plate(area_m2: f64) -> PanelSection {
+    PanelSection {
+        area_m2,
+        normal_body: vec![0.0, 1.0, 0.0],
+        centroid_body_m: Some(vec![0.2, 0.0, 0.1]),
+        specular: None,
+        diffuse: None,
+        drag_coefficient: Some(2.2),
+    }
+}
+
+/// Drag and the magnetic torque: off, nothing changes; on, the run differs
+/// and names them; their refusals name the key.
+#[test]
+fn drag_and_magnetic_torque_switch_on_and_off() {
+    let equip = |f: &mut ScenarioFile| {
+        let sc = f.deputies[0].spacecraft.as_mut().unwrap();
+        sc.panels = vec![plate(2.0)];
+        sc.residual_dipole_a_m2 = Some(vec![0.5, -0.2, 1.0]);
+    };
+    let (plain, _) = rows(equip);
+    let (off, _) = rows(|f| {
+        equip(f);
+        f.environment.drag = Some(DragSection { enabled: Some(false), ..Default::default() });
+        f.environment.magnetic = Some(MagneticSection { enabled: Some(false), model: None });
+    });
+    assert_eq!(plain, off);
+    let (on, summary) = rows(|f| {
+        equip(f);
+        f.environment.drag = Some(DragSection::default());
+        f.environment.magnetic = Some(MagneticSection::default());
+    });
+    assert_ne!(plain, on);
+    let a = &summary.assumptions;
+    assert!(a.truth_forces.iter().any(|n| n.starts_with("drag: Harris–Priester")), "{:?}", a.truth_forces);
+    assert!(a.truth_torques.iter().any(|n| n == "magnetic (igrf14)"), "{:?}", a.truth_torques);
+
+    let refused = |edit: &dyn Fn(&mut ScenarioFile)| {
+        let mut f = common::preset_file(Preset::FormationKeeping, |_| {});
+        edit(&mut f);
+        ffsim::scenario::validate(f, "t").unwrap_err()
+    };
+    assert_eq!(refused(&|f| f.environment.drag = Some(DragSection::default())).key, "environment.drag");
+    assert_eq!(refused(&|f| f.environment.magnetic = Some(MagneticSection::default())).key, "environment.magnetic");
+    let e = refused(&|f| {
+        equip(f);
+        f.environment.drag = Some(DragSection { f107: Some(150.0), ..Default::default() });
+    });
+    assert_eq!(e.key, "environment.drag.f107");
+    let e = refused(&|f| {
+        f.epoch_utc = "2031-06-01T00:00:00".into();
+        equip(f);
+        f.environment.magnetic = Some(MagneticSection::default());
+    });
+    assert!(e.key == "environment.magnetic" && e.to_string().contains("2030.0"), "{e}");
+    let e = refused(&|f| {
+        f.epoch_utc = "2060-06-01T00:00:00".into();
+        f.environment.earth_rotation = Some(EarthRotationSection { eop: Some(EopKind::Table), ..Default::default() });
+    });
+    assert_eq!(e.key, "environment.earth_rotation.eop");
+    let e = refused(&|f| {
+        f.environment.earth_rotation = Some(EarthRotationSection { ut1_utc_s: Some(0.1), ..Default::default() })
+    });
+    assert_eq!(e.key, "environment.earth_rotation.ut1_utc_s");
+    let e = refused(&|f| f.gravity = GravitySection { degree: Some(121), ..harmonics(2) });
+    assert_eq!(e.key, "gravity.degree");
+    let e = refused(&|f| f.gravity = GravitySection { order: Some(9), ..harmonics(8) });
+    assert_eq!(e.key, "gravity.order");
+}
+
+/// A deputy with a larger ballistic coefficient than the chief pays the
+/// differential drag in Δv. At 400 km (NRLMSISE-00, F10.7 150, Ap 15) over
+/// 12 000 s, two spacecraft with the same 1 m² plate facing the flow
+/// (the chief's on its along-track +y, the deputy's on its +x, which points
+/// at the chief ahead; same mass) see little differential drag (their
+/// plates tilt by the formation's ±20 m around 100 m); give the deputy 4 m² and
+/// its controller must cancel |Δa| ≈ 3/4 of its drag, and its Δv grows by
+/// about ∫|Δa| dt (measured 0.82 of it, asserted within 25 %: during the
+/// acquisition the drag adds to a larger |F| non-linearly).
+#[test]
+fn a_larger_ballistic_coefficient_costs_delta_v() {
+    let flat = |area: f64, normal: [f64; 3]| PanelSection {
+        area_m2: area,
+        normal_body: normal.to_vec(),
+        centroid_body_m: None,
+        specular: None,
+        diffuse: None,
+        drag_coefficient: Some(2.2),
+    };
+    let with_deputy_area = |area: f64| {
+        let s = common::preset(Preset::FormationKeeping, |f| {
+            f.duration_s = 12_000.0;
+            f.chief.orbit.semi_major_axis_km = Some(6778.1363);
+            f.chief.spacecraft.panels = vec![flat(1.0, [0.0, 1.0, 0.0])];
+            f.deputies[0].spacecraft.as_mut().unwrap().panels = vec![flat(area, [1.0, 0.0, 0.0])];
+            f.deputies[0].spacecraft.as_mut().unwrap().mass_kg = f.chief.spacecraft.mass_kg;
+            f.environment.drag = Some(DragSection {
+                atmosphere: Some(ffsim::scenario::schema::AtmosphereName::Nrlmsise00),
+                ..Default::default()
+            });
+        });
+        let summary = common::completed(&s);
+        let drag = summary.deputies[0]
+            .disturbances
+            .accelerations_m_s2
+            .iter()
+            .find(|m| m.model.starts_with("drag"))
+            .cloned()
+            .unwrap();
+        (common::control_of(&summary, 0).metrics.delta_v_m_s, drag)
+    };
+    let (dv_same, drag_same) = with_deputy_area(1.0);
+    let (dv_large, drag_large) = with_deputy_area(4.0);
+    assert!(drag_large.rms > 5.0 * drag_same.rms, "{drag_large:?} vs {drag_same:?}");
+    let expected = drag_large.rms * 12_000.0;
+    let extra = dv_large - dv_same;
+    eprintln!("Δv {dv_same:.6} → {dv_large:.6} m/s; ∫|Δa|dt ≈ {expected:.6} m/s");
+    assert!((extra / expected - 1.0).abs() < 0.25, "extra Δv {extra:e} vs ∫|Δa| dt {expected:e}");
+}
