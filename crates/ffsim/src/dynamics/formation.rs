@@ -271,6 +271,9 @@ impl FormationDynamics {
     /// The surface models' acceleration (ECI) and torque (body) on one spacecraft.
     fn surface_wrench(&self, t: f64, state: &SpacecraftState) -> Result<(Vector3<f64>, Vector3<f64>), DerivativeError> {
         let (mut force, mut torque) = (Vector3::zeros(), Vector3::zeros());
+        if self.surfaces.is_empty() {
+            return Ok((force, torque));
+        }
         for model in &self.surfaces {
             let (f, tau) = model.wrench_body(state);
             force += checked(model.name(), t, f)?;

@@ -66,6 +66,9 @@ impl Ephemerides {
 
     /// What `needs` asks for at `tt_s` (TT seconds past J2000), with `earth`'s orientation.
     pub fn at(tt_s: f64, earth: Option<&EarthOrientation>, needs: Needs) -> Self {
+        if needs == Needs::default() {
+            return Self::NONE;
+        }
         Self {
             gcrf_to_itrf: match earth {
                 Some(e) if needs.earth => e.gcrf_to_itrf(tt_s),

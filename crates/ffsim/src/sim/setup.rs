@@ -16,6 +16,7 @@ use crate::astro::rotation::{Dcm, Quaternion};
 use crate::dynamics::formation::{FormationDynamics, SpacecraftBody, SpacecraftTruth, STATE_SIZE};
 use crate::env::drag::Drag;
 use crate::env::gravity::Gravity;
+use crate::env::magnetic::HeldField;
 use crate::env::srp::SolarRadiationPressure;
 use crate::env::third_body::{Body, ThirdBody};
 use crate::env::torque::{GravityGradient, MagneticTorque};
@@ -110,7 +111,10 @@ pub fn build(scenario: &Scenario) -> Result<(FormationDynamics, Vec<f64>), SimEr
     let srp = scenario.environment.srp.then(|| SolarRadiationPressure::new(panels.clone()));
     if let Some(model) = scenario.environment.magnetic {
         let dipoles = spacecraft.iter().map(|s| s.residual_dipole_a_m2).collect();
-        torques.push(Box::new(MagneticTorque::new(model, dipoles)));
+        let middle = epoch_tt + 0.5 * scenario.duration_s;
+        let field = HeldField::at(model, middle)
+            .map_err(|e| SimError::Environment { source_name: scenario.source.clone(), detail: e.to_string() })?;
+        torques.push(Box::new(MagneticTorque::new(field, dipoles)));
     }
     let drag = scenario.environment.drag.map(|atmosphere| Drag::new(atmosphere, panels));
 

@@ -180,6 +180,19 @@ impl HarmonicField {
         self
     }
 
+    /// The field `(1 − w) a + w b` of two fields of one truncation (a
+    /// potential linear in its coefficients: IGRF between its epochs).
+    pub(crate) fn blend(a: &Self, b: &Self, w: f64) -> Self {
+        let mut out = a.clone();
+        for (t, (p, q)) in out.terms.iter_mut().zip(a.terms.iter().zip(&b.terms)) {
+            t.c = p.c + w * (q.c - p.c);
+            t.s = p.s + w * (q.s - p.s);
+            t.c_nu = p.c_nu + w * (q.c_nu - p.c_nu);
+            t.s_nu = p.s_nu + w * (q.s_nu - p.s_nu);
+        }
+        out
+    }
+
     /// GM of the field, m³/s².
     pub fn gm(&self) -> f64 {
         self.gm

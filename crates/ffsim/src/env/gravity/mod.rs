@@ -108,7 +108,7 @@ impl Gravity {
             NonCentral::Zonal(zonals) => zonal_acceleration(self.mu, self.radius, zonals, p),
             NonCentral::Harmonic(field) => field.acceleration(p),
         };
-        if self.non_central == NonCentral::None {
+        if matches!(self.non_central, NonCentral::None) {
             return Vector3::zeros();
         }
         if self.earth_fixed {

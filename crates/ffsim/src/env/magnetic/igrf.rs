@@ -133,6 +133,14 @@ impl Igrf {
         Ok((b0 + w * (b1 - b0)) * 1e-9)
     }
 
+    /// The potential at `tt_s` with its coefficients held (nT·m; B = −∇V in
+    /// nT): one field evaluation instead of two, for a run that freezes the
+    /// secular variation at its middle.
+    pub fn potential_at(&self, tt_s: f64) -> Result<HarmonicField, OutsideIgrf> {
+        let (k, w) = self.bracket(tt_s)?;
+        Ok(HarmonicField::blend(&self.fields[k], &self.fields[k + 1], w))
+    }
+
     /// The dipole coefficients (g₁⁰, g₁¹, h₁¹), nT, at `tt_s`.
     pub fn dipole_coefficients(&self, tt_s: f64) -> Result<[f64; 3], OutsideIgrf> {
         let (k, w) = self.bracket(tt_s)?;

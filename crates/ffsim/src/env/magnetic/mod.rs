@@ -13,6 +13,7 @@
 
 pub mod igrf;
 
+use crate::env::gravity::harmonics::HarmonicField;
 use igrf::{Igrf, OutsideIgrf, IGRF_RADIUS_M};
 use nalgebra::Vector3;
 
@@ -51,14 +52,59 @@ impl MagneticModel {
             Self::Igrf14 => igrf.field_ecef(position, tt_s),
             Self::Dipole => {
                 let [g10, g11, h11] = igrf.dipole_coefficients(tt_s)?;
-                let m = Vector3::new(g11, h11, g10);
-                let r = position.norm();
-                let u = position / r;
-                let scale = (IGRF_RADIUS_M / r).powi(3) * 1e-9;
-                Ok(scale * (3.0 * m.dot(&u) * u - m))
+                Ok(dipole_field(&Vector3::new(g11, h11, g10), position))
             }
         }
     }
+}
+
+/// A geomagnetic field with its coefficients held at one epoch (the truth's:
+/// a run freezes IGRF's secular variation at its middle; the field changes
+/// by up to about 150 nT a year at the surface, 0.4 nT a day, so a run of d
+/// days is off by at most about 0.2·d nT in a field of 20 000–60 000 nT
+/// (measured 2.7 nT ten days out in LEO); one evaluation per call instead of
+/// the two of a blend).
+#[derive(Debug, Clone, PartialEq)]
+pub struct HeldField {
+    model: MagneticModel,
+    /// IGRF-14's potential (nT·m).
+    potential: Option<HarmonicField>,
+    /// The dipole moment (g₁¹, h₁¹, g₁⁰), nT.
+    dipole: Vector3<f64>,
+}
+
+impl HeldField {
+    /// `model` with its coefficients at `tt_s` (TT seconds past J2000).
+    pub fn at(model: MagneticModel, tt_s: f64) -> Result<Self, OutsideIgrf> {
+        let igrf = Igrf::shipped();
+        let [g10, g11, h11] = igrf.dipole_coefficients(tt_s)?;
+        let potential = match model {
+            MagneticModel::Igrf14 => Some(igrf.potential_at(tt_s)?),
+            MagneticModel::Dipole => None,
+        };
+        Ok(Self { model, potential, dipole: Vector3::new(g11, h11, g10) })
+    }
+
+    /// Which model.
+    pub fn model(&self) -> MagneticModel {
+        self.model
+    }
+
+    /// B at `position` (Earth-fixed, m), Earth-fixed components, tesla.
+    pub fn field_ecef(&self, position: &Vector3<f64>) -> Vector3<f64> {
+        match &self.potential {
+            Some(v) => -v.acceleration(position) * 1e-9,
+            None => dipole_field(&self.dipole, position),
+        }
+    }
+}
+
+/// The dipole field of moment `m` = (g₁¹, h₁¹, g₁⁰) nT at `position`, tesla.
+fn dipole_field(m: &Vector3<f64>, position: &Vector3<f64>) -> Vector3<f64> {
+    let r = position.norm();
+    let u = position / r;
+    let scale = (IGRF_RADIUS_M / r).powi(3) * 1e-9;
+    scale * (3.0 * m.dot(&u) * u - m)
 }
 
 #[cfg(test)]

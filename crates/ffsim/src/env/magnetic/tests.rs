@@ -60,3 +60,19 @@ fn dates_outside_the_model_are_refused() {
     let last = tt_seconds_past_j2000(&parse_utc("2030-01-01T00:00:00").unwrap());
     assert!(MagneticModel::Igrf14.field_ecef(&Vector3::new(7e6, 0.0, 0.0), last).is_ok());
 }
+
+#[test]
+fn a_held_field_is_the_blend_at_its_epoch_and_drifts_by_the_secular_variation() {
+    let tt = tt_seconds_past_j2000(&parse_utc("2026-03-20T12:00:00").unwrap());
+    let p = Vector3::new(3e6, -4e6, 4.6e6);
+    for model in [MagneticModel::Igrf14, MagneticModel::Dipole] {
+        let held = HeldField::at(model, tt).unwrap();
+        let exact = model.field_ecef(&p, tt).unwrap();
+        assert!((held.field_ecef(&p) - exact).norm() <= 1e-12 * exact.norm(), "{model:?}");
+        // Ten days later the held field is off by ten days of secular
+        // variation: 2.7 nT here, below the 0.4 nT/day bound of the docs.
+        let later = model.field_ecef(&p, tt + 10.0 * 86_400.0).unwrap();
+        let drift = (held.field_ecef(&p) - later).norm();
+        assert!(drift > 0.0 && drift < 4e-9, "{model:?}: {drift:e} T");
+    }
+}
