@@ -31,7 +31,7 @@ use eop::{Eop, EopTable, OutsideTable};
 use nalgebra::{Matrix3, Vector3};
 use std::f64::consts::TAU;
 
-/// Spacing of the samples of X, Y, s, s.
+/// Spacing of the samples of X, Y and s, s.
 pub const SAMPLE_STEP_S: f64 = 3.0 * 3600.0;
 /// Seconds in a Julian century.
 const CENTURY_S: f64 = 36_525.0 * 86_400.0;
@@ -147,7 +147,8 @@ impl EarthOrientation {
     pub fn eop(&self, tt_s: f64) -> Eop {
         match &self.eop {
             EopNodes::Table(table) => {
-                // Outside the checked span (a query past the run's end): hold the edge.
+                // The run's span was checked when built; past the table's
+                // end (a query beyond the run) the EOP are taken as zero.
                 table.at(tt_s - TT_MINUS_TAI_S).unwrap_or_default()
             }
             EopNodes::Constant { ut1_minus_utc_s, xp_rad, yp_rad, tai_minus_utc } => {
