@@ -257,3 +257,41 @@ fn the_feep_mission_in_the_full_environment_over_a_day() {
     assert!(m.position_error_rms_m < 0.013, "{}", m.position_error_rms_m);
     assert!(arcsec < 25.0, "{arcsec}");
 }
+
+/// A highly elliptical chief (Proba-3's 600 × 60 530 km) with every model
+/// on and each atmosphere in turn: the density far above the models'
+/// tables (NRLMSISE-00 is fitted to 1 000 km; the others extrapolate)
+/// stays finite and tiny, and the run completes from perigee to 30 000 km.
+#[test]
+fn a_highly_elliptical_chief_in_the_full_environment() {
+    let env = Preset::FormationKeepingFeepEnvironment.file().unwrap();
+    for atmosphere in [
+        ffsim::scenario::schema::AtmosphereName::Nrlmsise00,
+        ffsim::scenario::schema::AtmosphereName::HarrisPriester,
+        ffsim::scenario::schema::AtmosphereName::Exponential,
+    ] {
+        let s = common::preset(Preset::Pair, |f| {
+            f.duration_s = 4.0 * 3600.0;
+            f.output_interval_s = 600.0;
+            f.chief.orbit.semi_major_axis_km = None;
+            f.chief.orbit.eccentricity = None;
+            f.chief.orbit.perigee_altitude_km = Some(600.0);
+            f.chief.orbit.apogee_altitude_km = Some(60_530.0);
+            f.chief.orbit.inclination_deg = 59.0;
+            f.gravity = env.gravity.clone();
+            f.environment = env.environment.clone();
+            let drag = f.environment.drag.as_mut().unwrap();
+            drag.atmosphere = Some(atmosphere);
+            drag.space_weather = None;
+            f.chief.spacecraft = env.chief.spacecraft.clone();
+            f.deputies[0].spacecraft = env.deputies[0].spacecraft.clone();
+        });
+        let summary = common::completed(&s);
+        let r = Vector3::from(summary.chief_final_position_eci_m).norm();
+        assert!(r > 2.5e7, "{atmosphere:?}: the chief climbed to {r:e} m");
+        let d = &summary.deputies[0].disturbances;
+        for m in d.accelerations_m_s2.iter().chain(&d.torques_n_m) {
+            assert!(m.rms.is_finite() && m.max.is_finite(), "{atmosphere:?}: {m:?}");
+        }
+    }
+}

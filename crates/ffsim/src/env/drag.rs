@@ -82,3 +82,52 @@ impl WrenchModel for Drag {
         Drag::needs(self)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::astro::rotation::Quaternion;
+    use crate::env::atmosphere::Atmosphere;
+    use crate::env::Ephemerides;
+    use nalgebra::Matrix3;
+
+    /// A 1 m² plate 0.4 m off the centre of mass facing the relative wind at
+    /// 400 km (exponential density, identity Earth orientation): the force is
+    /// ½ρC_D A v_rel² against v_rel with v_rel = v − ω⊕ẑ × r, the acceleration
+    /// F/m, the torque c × F; a spacecraft without panels feels nothing.
+    #[test]
+    fn the_wrench_of_an_offset_plate() {
+        let r = Vector3::new(6_778_137.0, 0.0, 0.0);
+        let v = Vector3::new(0.0, 7_668.0, 0.0);
+        let wind = v - Vector3::z().cross(&r) * EARTH_ANGULAR_VELOCITY;
+        let plate = Panel {
+            area_m2: 1.0,
+            normal_body: wind.normalize(),
+            centroid_body_m: Vector3::new(0.0, 0.0, 0.4),
+            specular: 0.0,
+            diffuse: 0.0,
+            drag_coefficient: 2.2,
+        };
+        let drag = Drag::new(Atmosphere::Exponential, vec![vec![plate], vec![]]);
+        let state = |spacecraft| SpacecraftState {
+            spacecraft,
+            time_s: 0.0,
+            tt_seconds_past_j2000: 0.0,
+            position_eci: r,
+            velocity_eci: v,
+            attitude: Quaternion::identity(),
+            angular_velocity_body: Vector3::zeros(),
+            mass_kg: 200.0,
+            inertia_body: Matrix3::identity(),
+            ephemerides: Ephemerides::NONE,
+        };
+        let rho = crate::env::atmosphere::exponential::density_at_altitude(400e3);
+        let expected = -wind.normalize() * (0.5 * rho * 2.2 * wind.norm_squared());
+        let (force, torque) = drag.wrench_body(&state(0));
+        assert!((force - expected).norm() <= 1e-12 * expected.norm(), "{force} vs {expected}");
+        assert!((torque - Vector3::new(0.0, 0.0, 0.4).cross(&force)).norm() <= 1e-20);
+        let a = WrenchModel::acceleration_eci(&drag, &state(0));
+        assert!((a - expected / 200.0).norm() <= 1e-12 * a.norm());
+        assert_eq!(drag.wrench_body(&state(1)), (Vector3::zeros(), Vector3::zeros()));
+    }
+}

@@ -107,6 +107,31 @@ mod tests {
         assert!(worst <= 1e-8, "worst {worst:e}");
     }
 
+    /// Against Basilisk 2.12.1's `eclipse` module (tools/reference/gen_shadow_bsk.py)
+    /// on the same 400 geometries with Basilisk's radii (R⊕ 6 378 136.6 m,
+    /// R☉ 695 000 km; the small-body cases with their own radius): within
+    /// 1e-8 (issue #12). Basilisk evaluates the same two-disc formula in
+    /// double precision; it and ours each lose ~1e-10 to rounding where the
+    /// Earth's disc is far larger than the Sun's.
+    #[test]
+    fn matches_basilisk_eclipse() {
+        let fixture: serde_json::Value =
+            serde_json::from_str(include_str!("../../tests/data/shadow_bsk.json")).unwrap();
+        let sun_radius = fixture["sun_radius"].as_f64().unwrap();
+        let vector =
+            |v: &serde_json::Value| Vector3::from_iterator(v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()));
+        let mut worst = 0.0f64;
+        let cases = fixture["cases"].as_array().unwrap();
+        for c in cases {
+            let (r, s) = (vector(&c["r_gcrf"]), vector(&c["sun_gcrf"]));
+            let nu = shadow(ShadowModel::Conical, &r, &s, c["earth_radius"].as_f64().unwrap(), sun_radius);
+            worst = worst.max((nu - c["nu_bsk"].as_f64().unwrap()).abs());
+        }
+        println!("worst difference from Basilisk {worst:e}");
+        assert_eq!(cases.len(), 400);
+        assert!(worst <= 1e-8, "worst {worst:e}");
+    }
+
     /// The penumbral fraction against a direct count of the Sun's disc
     /// (a 1000 × 1000 grid of its apparent disc, the points outside the
     /// Earth's): the geometry, independent of the area formula.

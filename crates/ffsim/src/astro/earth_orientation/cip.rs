@@ -5,7 +5,7 @@
 //! polynomial in t (TT Julian centuries since J2000) plus
 //! `Σ_j Σ_i [a_{s,j} sin(ARG_i) + a_{c,j} cos(ARG_i)] tʲ`, with the
 //! coefficients in µas and ARG_i an integer combination of the 14
-//! [fundamental arguments](super::fundamental). The tables are the IERS
+//! fundamental arguments (`fundamental.rs`). The tables are the IERS
 //! files `tab5.2a.txt` (X, 2 467 terms), `tab5.2b.txt` (Y, 1 275 terms) and
 //! `tab5.2d.txt` (s + XY/2, 66 terms), shipped in `data/` and parsed once.
 //! The polynomial parts are the first lines of those files.

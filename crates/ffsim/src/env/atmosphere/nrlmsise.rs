@@ -12,7 +12,7 @@
 //! The run's UTC clock is counted from its epoch in SI seconds: a leap
 //! second inside a run shifts the model's time of day by that second.
 
-use super::space_weather::{OutsideSpaceWeather, SpaceWeather, SpaceWeatherTable};
+use super::space_weather::{civil_from_mjd, mjd_from_civil, OutsideSpaceWeather, SpaceWeather, SpaceWeatherTable};
 use crate::astro::ellipsoid::{geodetic, WGS84_A, WGS84_F};
 use nalgebra::Vector3;
 use nrlmsise00::{Input, MagneticActivity, Model};
@@ -41,7 +41,7 @@ impl UtcClock {
     /// The clock of a run starting at `epoch`.
     pub fn starting(epoch: &hifitime::Epoch) -> Self {
         let (y, mo, d, h, mi, s, ns) = epoch.to_gregorian(hifitime::TimeScale::UTC);
-        let mjd = mjd_of(i64::from(y), i64::from(mo), i64::from(d));
+        let mjd = mjd_from_civil(i64::from(y), i64::from(mo), i64::from(d));
         Self {
             start_tt_s: crate::astro::time::tt_seconds_past_j2000(epoch),
             start_mjd: mjd,
@@ -58,25 +58,10 @@ impl UtcClock {
     }
 }
 
-/// MJD of a Gregorian date.
-fn mjd_of(y: i64, m: i64, d: i64) -> i64 {
-    let a = (14 - m) / 12;
-    let (yy, mm) = (y + 4800 - a, m + 12 * a - 3);
-    d + (153 * mm + 2) / 5 + 365 * yy + yy / 4 - yy / 100 + yy / 400 - 32045 - 2_400_001
-}
-
 /// Day of the year (1 = 1 January) of an MJD.
 fn day_of_year(mjd: i64) -> i32 {
-    // Civil from days (Hinnant's algorithm), then the year's 1 January.
-    let z = mjd + 678_881;
-    let era = z.div_euclid(146_097);
-    let doe = z - era * 146_097;
-    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
-    let doy_from_march = doe - (365 * yoe + yoe / 4 - yoe / 100);
-    let mp = (5 * doy_from_march + 2) / 153;
-    let month = if mp < 10 { mp + 3 } else { mp - 9 };
-    let year = yoe + era * 400 + i64::from(month <= 2);
-    (mjd - mjd_of(year, 1, 1) + 1) as i32
+    let (year, _, _) = civil_from_mjd(mjd);
+    (mjd - mjd_from_civil(year, 1, 1) + 1) as i32
 }
 
 fn model() -> &'static Model {
@@ -127,16 +112,15 @@ mod tests {
 
     #[test]
     fn the_calendar_helpers_agree_with_known_dates() {
-        assert_eq!(mjd_of(2000, 1, 1), 51_544);
-        assert_eq!(day_of_year(mjd_of(2024, 12, 31)), 366);
-        assert_eq!(day_of_year(mjd_of(2023, 3, 1)), 60);
-        assert_eq!(day_of_year(mjd_of(2000, 1, 1)), 1);
+        assert_eq!(day_of_year(mjd_from_civil(2024, 12, 31)), 366);
+        assert_eq!(day_of_year(mjd_from_civil(2023, 3, 1)), 60);
+        assert_eq!(day_of_year(mjd_from_civil(2000, 1, 1)), 1);
         let epoch = crate::astro::time::parse_utc("2024-12-31T23:00:00").unwrap();
         let clock = UtcClock::starting(&epoch);
         let tt = crate::astro::time::tt_seconds_past_j2000(&epoch);
-        assert_eq!(clock.at(tt), (mjd_of(2024, 12, 31), 366, 82_800.0));
+        assert_eq!(clock.at(tt), (mjd_from_civil(2024, 12, 31), 366, 82_800.0));
         let (mjd, doy, s) = clock.at(tt + 7200.0);
-        assert_eq!((mjd, doy), (mjd_of(2025, 1, 1), 1));
+        assert_eq!((mjd, doy), (mjd_from_civil(2025, 1, 1), 1));
         assert!((s - 3600.0).abs() < 1e-6);
     }
 }

@@ -43,7 +43,7 @@ pub struct SpaceWeatherTable {
 
 /// A day the table does not cover.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("the space-weather table has F10.7 and daily Ap from {first} to {last} (daily rows); the run needs MJD {mjd}")]
+#[error("the space-weather table has F10.7 and daily Ap from {first} to {last} (daily rows); the run needs {}", date_of(*.mjd))]
 pub struct OutsideSpaceWeather {
     /// Its first and last daily dates.
     pub first: String,
@@ -52,14 +52,36 @@ pub struct OutsideSpaceWeather {
     pub mjd: i64,
 }
 
-/// MJD of a `YYYY-MM-DD` date (Fliegel & Van Flandern 1968, as a day count).
-fn mjd_of(date: &str) -> Option<i64> {
-    let mut parts = date.split('-').map(|p| p.parse::<i64>().ok());
-    let (y, m, d) = (parts.next()??, parts.next()??, parts.next()??);
+/// MJD of a Gregorian date (Fliegel & Van Flandern 1968, as a day count).
+pub(crate) fn mjd_from_civil(y: i64, m: i64, d: i64) -> i64 {
     let a = (14 - m) / 12;
     let (yy, mm) = (y + 4800 - a, m + 12 * a - 3);
-    let jdn = d + (153 * mm + 2) / 5 + 365 * yy + yy / 4 - yy / 100 + yy / 400 - 32045;
-    Some(jdn - 2_400_001)
+    d + (153 * mm + 2) / 5 + 365 * yy + yy / 4 - yy / 100 + yy / 400 - 32045 - 2_400_001
+}
+
+/// The Gregorian date of an MJD (Hinnant's civil-from-days).
+pub(crate) fn civil_from_mjd(mjd: i64) -> (i64, i64, i64) {
+    let z = mjd + 678_881;
+    let era = z.div_euclid(146_097);
+    let doe = z - era * 146_097;
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy_from_march = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy_from_march + 2) / 153;
+    let day = doy_from_march - (153 * mp + 2) / 5 + 1;
+    let month = if mp < 10 { mp + 3 } else { mp - 9 };
+    (yoe + era * 400 + i64::from(month <= 2), month, day)
+}
+
+/// `YYYY-MM-DD` of an MJD.
+fn date_of(mjd: i64) -> String {
+    let (y, m, d) = civil_from_mjd(mjd);
+    format!("{y:04}-{m:02}-{d:02}")
+}
+
+/// MJD of a `YYYY-MM-DD` date.
+fn mjd_of(date: &str) -> Option<i64> {
+    let mut parts = date.split('-').map(|p| p.parse::<i64>().ok());
+    Some(mjd_from_civil(parts.next()??, parts.next()??, parts.next()??))
 }
 
 impl SpaceWeatherTable {
@@ -121,8 +143,13 @@ mod tests {
         let d = t.day(mjd_of("1957-10-02").unwrap()).unwrap();
         assert_eq!((d.f107, d.f107a, d.ap), (269.3, 267.4, 12.0));
         assert_eq!(mjd_of("2000-01-01"), Some(51_544));
+        for mjd in [0, 51_544, 51_603, 60_000, 61_140] {
+            let (y, m, d) = civil_from_mjd(mjd);
+            assert_eq!(mjd_from_civil(y, m, d), mjd);
+        }
+        assert_eq!(date_of(51_603), "2000-02-29");
         assert!(t.day(mjd_of("1957-10-01").unwrap()).is_err(), "no previous day");
         let err = t.day(mjd_of("2041-09-01").unwrap()).unwrap_err();
-        assert!(err.to_string().contains("to 2026-04-09"), "{err}");
+        assert!(err.to_string().contains("to 2026-04-09") && err.to_string().ends_with("2041-09-01"), "{err}");
     }
 }
