@@ -71,17 +71,7 @@ fn rk4_stays_fourth_order_with_tesserals_on_a_rotating_earth() {
 fn rows(
     edit: impl FnOnce(&mut ScenarioFile),
 ) -> (Vec<ffsim::sim::snapshot::Snapshot>, ffsim::sim::summary::RunSummary) {
-    let s = common::preset(Preset::FormationKeeping, |f| {
-        f.duration_s = 300.0;
-        edit(f);
-    });
-    let mut out = Vec::new();
-    let summary = run(&s, |r| {
-        out.push(r.clone());
-        Ok(())
-    })
-    .unwrap();
-    (out, summary)
+    common::rows(Preset::FormationKeeping, 300.0, edit)
 }
 
 fn plate(area_m2: f64) -> PanelSection {

@@ -13,17 +13,8 @@ use ffsim::sim::{run, Simulation};
 use nalgebra::Vector3;
 
 fn rows(edit: impl FnOnce(&mut ScenarioFile)) -> (Vec<ffsim::sim::snapshot::Snapshot>, Vec<String>) {
-    let s = common::preset(Preset::FormationKeeping, |f| {
-        f.duration_s = 600.0;
-        edit(f);
-    });
-    let mut out = Vec::new();
-    let summary = run(&s, |r| {
-        out.push(r.clone());
-        Ok(())
-    })
-    .unwrap();
-    (out, summary.assumptions.truth_forces)
+    let (rows, summary) = common::rows(Preset::FormationKeeping, 600.0, edit);
+    (rows, summary.assumptions.truth_forces)
 }
 
 #[test]

@@ -13,7 +13,7 @@
 //! panels feels none.
 
 use super::atmosphere::Atmosphere;
-use super::surface::Panel;
+use super::surface::{wrench, Panel};
 use super::{Needs, SpacecraftState, WrenchModel};
 use crate::astro::earth_orientation::EARTH_ANGULAR_VELOCITY;
 use nalgebra::Vector3;
@@ -49,7 +49,7 @@ impl Drag {
 
     /// The body-axes force and torque on spacecraft `state.spacecraft`.
     pub fn wrench_body(&self, state: &SpacecraftState) -> (Vector3<f64>, Vector3<f64>) {
-        let (mut force, mut torque) = (Vector3::zeros(), Vector3::zeros());
+        let (force, torque) = (Vector3::zeros(), Vector3::zeros());
         let Some(panels) = self.panels.get(state.spacecraft).filter(|p| !p.is_empty()) else {
             return (force, torque);
         };
@@ -60,12 +60,7 @@ impl Drag {
         }
         let relative = state.velocity_eci - omega.cross(&state.position_eci);
         let relative_body = state.attitude.to_dcm().apply(&relative);
-        for p in panels {
-            let f = p.drag_force(&relative_body, rho);
-            force += f;
-            torque += p.centroid_body_m.cross(&f);
-        }
-        (force, torque)
+        wrench(panels, |p| p.drag_force(&relative_body, rho))
     }
 }
 

@@ -11,7 +11,7 @@
 //! boundaries and is not offered in the truth yet.
 
 use super::shadow::{shadow, ShadowModel, SUN_RADIUS_M};
-use super::surface::Panel;
+use super::surface::{wrench, Panel};
 use super::{Needs, SpacecraftState, WrenchModel};
 use crate::astro::constants::R_EARTH;
 use nalgebra::Vector3;
@@ -34,7 +34,7 @@ impl SolarRadiationPressure {
 
     /// The body-axes force and torque on spacecraft `state.spacecraft`.
     pub fn wrench_body(&self, state: &SpacecraftState) -> (Vector3<f64>, Vector3<f64>) {
-        let (mut force, mut torque) = (Vector3::zeros(), Vector3::zeros());
+        let (force, torque) = (Vector3::zeros(), Vector3::zeros());
         let Some(panels) = self.panels.get(state.spacecraft).filter(|p| !p.is_empty()) else {
             return (force, torque);
         };
@@ -47,12 +47,7 @@ impl SolarRadiationPressure {
         let d = to_sun.norm();
         let pressure = PRESSURE_1AU_PA * (AU_M / d).powi(2) * nu;
         let e_body = state.attitude.to_dcm().apply(&(to_sun / d));
-        for p in panels {
-            let f = p.radiation_force(&e_body, pressure);
-            force += f;
-            torque += p.centroid_body_m.cross(&f);
-        }
-        (force, torque)
+        wrench(panels, |p| p.radiation_force(&e_body, pressure))
     }
 }
 

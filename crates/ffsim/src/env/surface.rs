@@ -50,6 +50,15 @@ pub struct Panel {
 /// The usual drag coefficient of a flat plate in free-molecular flow.
 pub const DEFAULT_DRAG_COEFFICIENT: f64 = 2.2;
 
+/// The body-axes force and its torque about the centre of mass (Σ F_k,
+/// Σ c_k × F_k) of `panels`, each panel's force from `force_of`.
+pub fn wrench(panels: &[Panel], force_of: impl Fn(&Panel) -> Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
+    panels.iter().fold((Vector3::zeros(), Vector3::zeros()), |(force, torque), p| {
+        let f = force_of(p);
+        (force + f, torque + p.centroid_body_m.cross(&f))
+    })
+}
+
 impl Panel {
     /// The radiation force on it (body axes, N) from light arriving from
     /// the unit direction `toward_sun_body` with pressure `pressure_pa`.

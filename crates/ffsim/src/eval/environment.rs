@@ -2,7 +2,7 @@
 //! atmospheric density, the geomagnetic field. SI units, radians.
 
 use super::input::Input;
-use super::models::{epoch_tt, Output};
+use super::output::{epoch_tt, Output};
 use crate::astro::earth_orientation::gcrf_to_itrf;
 use crate::astro::time::{parse_utc, tai_minus_utc_s, tt_seconds_past_j2000, TT_MINUS_TAI_S};
 use crate::env::atmosphere::nrlmsise::{self, UtcClock};

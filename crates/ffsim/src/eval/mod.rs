@@ -28,6 +28,7 @@
 mod environment;
 mod input;
 pub mod models;
+mod output;
 
 use input::Input;
 use serde_json::{Map, Value};

@@ -25,6 +25,25 @@ pub fn preset(preset: Preset, edit: impl FnOnce(&mut ScenarioFile)) -> Scenario 
     validate(file, preset.file_name()).unwrap_or_else(|e| panic!("{e}"))
 }
 
+/// A shipped scenario, edited, run for `duration_s`: every output row and the summary.
+pub fn rows(
+    preset_name: Preset,
+    duration_s: f64,
+    edit: impl FnOnce(&mut ScenarioFile),
+) -> (Vec<ffsim::sim::snapshot::Snapshot>, RunSummary) {
+    let s = preset(preset_name, |f| {
+        f.duration_s = duration_s;
+        edit(f);
+    });
+    let mut out = Vec::new();
+    let summary = run(&s, |r| {
+        out.push(r.clone());
+        Ok(())
+    })
+    .unwrap();
+    (out, summary)
+}
+
 /// The same, not validated (to check a rejection).
 pub fn preset_file(preset: Preset, edit: impl FnOnce(&mut ScenarioFile)) -> ScenarioFile {
     let mut file = preset.file().expect("the shipped scenario parses");
