@@ -246,6 +246,25 @@ fn the_feep_mission_in_the_full_environment_over_a_day() {
     eprintln!("position RMS {:.4} m, attitude RMS {arcsec:.2}″", m.position_error_rms_m);
     assert!(m.position_error_rms_m < 0.013, "{}", m.position_error_rms_m);
     assert!(arcsec < 25.0, "{arcsec}");
+    // The day's disturbances as docs/validation.md quotes them, within 25 %.
+    let d = &summary.deputies[0].disturbances;
+    let quoted = [
+        ("gravity: EGM96", 5.7e-7),
+        ("solar radiation pressure", 2.0e-8),
+        ("drag", 1.9e-8),
+        ("third body: Sun", 6.4e-12),
+        ("third body: Moon", 1.7e-11),
+    ];
+    for (model, rms) in quoted {
+        let got = d.accelerations_m_s2.iter().find(|m| m.model.starts_with(model)).unwrap().rms;
+        assert!((got / rms - 1.0).abs() < 0.25, "{model}: {got:e} m/s²");
+    }
+    let quoted =
+        [("gravity gradient", 1.2e-6), ("magnetic", 3.7e-6), ("solar radiation pressure", 1.7e-6), ("drag", 8.9e-8)];
+    for (model, rms) in quoted {
+        let got = d.torques_n_m.iter().find(|m| m.model.starts_with(model)).unwrap().rms;
+        assert!((got / rms - 1.0).abs() < 0.25, "{model}: {got:e} N·m");
+    }
 }
 
 /// A highly elliptical chief (Proba-3's 600 × 60 530 km) with every model
