@@ -271,9 +271,6 @@ impl FormationDynamics {
     /// The surface models' acceleration (ECI) and torque (body) on one spacecraft.
     fn surface_wrench(&self, t: f64, state: &SpacecraftState) -> Result<(Vector3<f64>, Vector3<f64>), DerivativeError> {
         let (mut force, mut torque) = (Vector3::zeros(), Vector3::zeros());
-        if self.surfaces.is_empty() {
-            return Ok((force, torque));
-        }
         for model in &self.surfaces {
             let (f, tau) = model.wrench_body(state);
             force += checked(model.name(), t, f)?;
@@ -306,10 +303,15 @@ impl FormationDynamics {
         let relative = SpacecraftTruth::read(y, index).position;
         forces.clear();
         forces.extend(self.forces.iter().map(|f| f.differential_perturbation_eci(&chief, &state, &relative)));
-        forces.extend(self.surfaces.iter().map(|w| w.acceleration_eci(&state) - w.acceleration_eci(&chief)));
         torques.clear();
         torques.extend(self.torques.iter().map(|m| m.torque_body(&state)));
-        torques.extend(self.surfaces.iter().map(|w| w.wrench_body(&state).1));
+        for surface in &self.surfaces {
+            let (force, torque) = surface.wrench_body(&state);
+            forces.push(
+                state.attitude.to_dcm().transpose().apply(&force) / state.mass_kg - surface.acceleration_eci(&chief),
+            );
+            torques.push(torque);
+        }
     }
 
     fn torque(&self, t: f64, state: &SpacecraftState) -> Result<Vector3<f64>, DerivativeError> {

@@ -15,7 +15,7 @@
 use super::atmosphere::Atmosphere;
 use super::surface::{wrench, Panel};
 use super::{Needs, SpacecraftState, WrenchModel};
-use crate::astro::earth_orientation::EARTH_ANGULAR_VELOCITY;
+use crate::astro::earth_orientation::angular_velocity_gcrf;
 use nalgebra::Vector3;
 
 /// Drag on the panels of every spacecraft (`panels[k]` for spacecraft k).
@@ -54,10 +54,10 @@ impl Drag {
             return (force, torque);
         };
         let rho = self.density(state);
-        let omega = EARTH_ANGULAR_VELOCITY * state.ephemerides.gcrf_to_itrf.row(2).transpose();
         if rho == 0.0 {
             return (force, torque);
         }
+        let omega = angular_velocity_gcrf(&state.ephemerides.gcrf_to_itrf);
         let relative = state.velocity_eci - omega.cross(&state.position_eci);
         let relative_body = state.attitude.to_dcm().apply(&relative);
         wrench(panels, |p| p.drag_force(&relative_body, rho))
@@ -94,7 +94,7 @@ mod tests {
     fn the_wrench_of_an_offset_plate() {
         let r = Vector3::new(6_778_137.0, 0.0, 0.0);
         let v = Vector3::new(0.0, 7_668.0, 0.0);
-        let wind = v - Vector3::z().cross(&r) * EARTH_ANGULAR_VELOCITY;
+        let wind = v - Vector3::z().cross(&r) * crate::astro::earth_orientation::EARTH_ANGULAR_VELOCITY;
         let plate = Panel {
             area_m2: 1.0,
             normal_body: wind.normalize(),

@@ -109,7 +109,7 @@ pub(super) fn environment(
                 MagneticModelName::Dipole => MagneticModel::Dipole,
             };
             for tt in [start_tt, end_tt] {
-                if let Err(outside) = Igrf::shipped().field_ecef(&nalgebra::Vector3::new(7e6, 0.0, 0.0), tt) {
+                if let Err(outside) = Igrf::shipped().covers(tt) {
                     return Err(c.error("environment.magnetic", format!("{outside}: the run is outside the model")));
                 }
             }

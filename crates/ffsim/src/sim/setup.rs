@@ -25,10 +25,15 @@ use crate::scenario::{AttitudeReference, EopSetting, GravityModel, InitialAttitu
 use nalgebra::Vector3;
 use std::sync::Arc;
 
-/// The Earth's orientation a scenario's truth uses (`None`: Earth-fixed
-/// axes taken as the ECI axes, only for zonal gravity alone).
+/// The Earth's orientation a scenario's truth uses: as
+/// `[environment.earth_rotation]` says, or with no EOP whenever an
+/// Earth-fixed model (spherical harmonics, drag, magnetic) is on without it
+/// (validation sets it then; a scenario edited in code may not). `None`:
+/// Earth-fixed axes taken as the ECI axes, for zonal gravity alone.
 pub fn earth_orientation(scenario: &Scenario) -> Result<Option<Arc<EarthOrientation>>, SimError> {
-    let Some(setting) = scenario.environment.earth_rotation else { return Ok(None) };
+    let e = &scenario.environment;
+    let needed = matches!(scenario.gravity, GravityModel::Harmonics { .. }) || e.magnetic.is_some() || e.drag.is_some();
+    let Some(setting) = e.earth_rotation.or(needed.then_some(EopSetting::None)) else { return Ok(None) };
     let source = match setting {
         EopSetting::None => EopSource::ZERO,
         EopSetting::Table => EopSource::Table(EopTable::shipped()),
@@ -70,17 +75,8 @@ pub fn gravity_model(scenario: &Scenario, rotating: bool) -> Result<Gravity, Sim
 
 /// The truth model and the flat initial state of a scenario.
 pub fn build(scenario: &Scenario) -> Result<(FormationDynamics, Vec<f64>), SimError> {
-    let mut earth = earth_orientation(scenario)?;
+    let earth = earth_orientation(scenario)?;
     let gravity = gravity_model(scenario, earth.is_some())?;
-    if earth.is_none() && gravity.needs().earth {
-        // A harmonic field on a scenario edited in code without an Earth
-        // orientation: the zero-EOP one of the run.
-        let start = crate::astro::time::tt_seconds_past_j2000(&scenario.epoch);
-        earth = Some(Arc::new(
-            EarthOrientation::for_run(start, scenario.duration_s, EopSource::ZERO)
-                .map_err(|e| SimError::Environment { source_name: scenario.source.clone(), detail: e.to_string() })?,
-        ));
-    }
     let orbit_error = |detail: String| SimError::ChiefOrbit { source_name: scenario.source.clone(), detail };
     let (r, v) = scenario.chief.elements.to_cartesian(gravity.mu()).map_err(|e| orbit_error(e.to_string()))?;
     let epoch_tt = crate::astro::time::tt_seconds_past_j2000(&scenario.epoch);
@@ -131,15 +127,8 @@ pub fn build(scenario: &Scenario) -> Result<(FormationDynamics, Vec<f64>), SimEr
     if let Some(drag) = drag {
         dynamics.add_wrench_model(Box::new(drag));
     }
-    let needs_earth = dynamics.needs().earth;
     let dynamics = match earth {
         Some(earth) => dynamics.with_earth_orientation(earth),
-        None if needs_earth => {
-            return Err(SimError::Environment {
-                source_name: scenario.source.clone(),
-                detail: "an Earth-fixed model (drag, magnetic) without environment.earth_rotation".to_string(),
-            })
-        }
         None => dynamics,
     };
     Ok((dynamics, y))

@@ -187,13 +187,14 @@ impl EarthOrientation {
             * rotation_z(earth_rotation_angle(ut1_s)).matrix()
             * celestial_to_intermediate(x, y, s)
     }
+}
 
-    /// The Earth's angular velocity, GCRF components, rad/s (nominal rate
-    /// about the ITRF pole at `tt_s`; polar motion's rotation is neglected).
-    pub fn angular_velocity_gcrf(&self, tt_s: f64) -> Vector3<f64> {
-        let m = self.gcrf_to_itrf(tt_s);
-        EARTH_ANGULAR_VELOCITY * m.row(2).transpose()
-    }
+/// The Earth's angular velocity, GCRF components, rad/s, for the orientation
+/// `gcrf_to_itrf`: the nominal rate about the ITRF pole (its third row;
+/// polar motion's own rotation and precession–nutation, 1e-11 rad/s, are
+/// neglected).
+pub fn angular_velocity_gcrf(gcrf_to_itrf: &Matrix3<f64>) -> Vector3<f64> {
+    EARTH_ANGULAR_VELOCITY * gcrf_to_itrf.row(2).transpose()
 }
 
 /// TAI − UTC over a run: the value at the start and after each leap second

@@ -108,10 +108,7 @@ impl Gravity {
             NonCentral::Zonal(zonals) => zonal_acceleration(self.mu, self.radius, zonals, p),
             NonCentral::Harmonic(field) => field.acceleration(p),
         };
-        if matches!(self.non_central, NonCentral::None) {
-            return Vector3::zeros();
-        }
-        if self.earth_fixed {
+        if self.earth_fixed && !matches!(self.non_central, NonCentral::None) {
             let m = &ephemerides.gcrf_to_itrf;
             m.transpose() * in_earth_axes(&(m * position_eci))
         } else {

@@ -117,6 +117,11 @@ impl Igrf {
         Ok((k, (tt_s - self.epoch_tt_s[k]) / (self.epoch_tt_s[k + 1] - self.epoch_tt_s[k])))
     }
 
+    /// Whether the model covers `tt_s` (1900.0 to 2030.0).
+    pub fn covers(&self, tt_s: f64) -> Result<(), OutsideIgrf> {
+        self.bracket(tt_s).map(|_| ())
+    }
+
     /// The model's decimal year at `tt_s` (linear between epochs, as above).
     pub fn decimal_year(&self, tt_s: f64) -> f64 {
         let k = self.epoch_tt_s.partition_point(|&t| t <= tt_s).clamp(1, self.epochs.len() - 1) - 1;
