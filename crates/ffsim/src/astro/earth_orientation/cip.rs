@@ -10,7 +10,7 @@
 //! `tab5.2d.txt` (s + XY/2, 66 terms), shipped in `data/` and parsed once.
 //! The polynomial parts are the first lines of those files.
 //!
-//! A full evaluation costs some 0.1 ms, so the truth samples it sparsely
+//! A full evaluation sums all of them, so the truth samples it sparsely
 //! ([`super::EarthOrientation`]) and interpolates.
 
 use super::fundamental::arguments;

@@ -12,7 +12,7 @@
 //!
 //! R₁,₂,₃ are frame rotations ([`crate::astro::rotation::rotation_x`] …).
 //!
-//! The series cost about 0.1 ms, so an [`EarthOrientation`] built for a run
+//! The series have some 3 800 terms, so an [`EarthOrientation`] built for a run
 //! samples X, Y and s every [`SAMPLE_STEP_S`] over the run and interpolates
 //! them with a cubic (four-point Lagrange) polynomial: the shortest-period
 //! term of any size (13.66 days, 0.1″ in X) is then reproduced to far below
